@@ -1,0 +1,428 @@
+"""analysis.splash where the mutation run found it unchecked: a constructed run read in both geometries,
+every number analyse_impact writes, and the edges of the definitions (an exact 1% departure, a grain
+exactly at a height, a return after exactly 0.8 of the free flight) on scenes made of exact binary numbers."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from analysis.constants import G_M_S2
+from analysis.contacts import PAIR_KEYWORDS
+from analysis.dumps import pair_gran_local_columns
+from analysis.splash import (
+    EJECTA_COLUMNS,
+    PULL_BACK_FRACTION,
+    SurfaceProfile,
+    _stack,
+    analyse_impact,
+    crater,
+    ejecta_table,
+    ejection_summary,
+    incident_stats,
+    kinetic_energy_j,
+    surface_after,
+)
+from analysis.surface import surface_profile
+
+D = 2.5e-4
+N = 40
+L = N * D
+TOP = 0.005
+M = 2.0e-8
+M_IN = 3.0e-8
+INC = N + 1
+DT = 1e-6
+END_V20 = (0.3, 0.12, 0.4)  # grain 20 at t_end: flying
+END_VIN = (2.0, 0.0, 1.0)  # the incident grain at t_end
+
+# ---------------------------------------------------------------------------------------- a whole run
+
+ATOM_COLUMNS = ["id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz", "omegay"]
+SWAP = {"y": "z", "z": "y", "vy": "vz", "vz": "vy", "omegay": "omegaz", "omegaz": "omegay"}
+
+
+def _header(columns, geometry):
+    """A disks dump names the columns of the same values with y and z swapped (y is up in LIGGGHTS' 2D)."""
+    return " ".join(SWAP.get(c, c) if geometry == "disks" else c for c in columns)
+
+
+def _snapshot(step, columns, rows, geometry, what="ATOMS"):
+    head = ["ITEM: TIMESTEP", str(step), f"ITEM: NUMBER OF {what}", str(len(rows)), "ITEM: BOX BOUNDS pp ff ff",
+            f"0 {L}", "0 0.02", f"{-D} {D}", f"ITEM: {what} {columns}"]
+    return "\n".join(head + [" ".join(f"{v:.12g}" for v in r) for r in rows]) + "\n"
+
+
+def _pairs(geometry):
+    """Bridges 22-23-24 near the target (20 <d>), a bridge 2-3 far from it, one compressed pair 30-31."""
+    rows = []
+    for a, b, fn in ((22, 23, -2e-5), (23, 24, -1e-5), (2, 3, -3e-5), (30, 31, 4e-5)):
+        x1, x2 = (a - 0.5) * D, (b - 0.5) * D
+        z = TOP - D / 2
+        f = -fn  # on grain a from b along +x (b lies at +x of a): a pull is +x, a push -x
+        delta = -1e-6 if fn < 0 else 1e-6
+        pos = [x1, 0.0, z, x2, 0.0, z]
+        force = [f, 0.0, 0.0]
+        if geometry == "disks":
+            pos = [x1, z, 0.0, x2, z, 0.0]
+        rows.append(pos + [a, b, 0] + force + force + [0.0, 0.0, 0.0] + [delta])
+    cols = " ".join(f"c_pgl[{k + 1}]" for k in range(len(pair_gran_local_columns(PAIR_KEYWORDS))))
+    return _snapshot(1000, cols, rows, geometry, what="ENTRIES")
+
+
+def make_run(root: Path, geometry: str = "monolayer", *, at_rest: bool = False, pairs: bool = True) -> Path:
+    """40 bed grains at rest on a floor; at t_end grain 20 flies off, grain 21 sank two diameters, and the
+    incident grain sits low in the bed at x = 30.5 <d>; at t = 0 the incident grain is above grain 20."""
+    run = root / f"run_{geometry}_{at_rest}"
+    run.mkdir()
+    bed = [[i + 1, 1, D / 2, M, (i + 0.5) * D, 0.0, TOP - D / 2, 0.0, 0.0, 0.0, 0.0] for i in range(N)]
+    inc0 = [INC, 1, D / 2, M_IN, 19.5 * D, 0.0, TOP + 10 * D, 4.9, 0.0, -1.0, 0.0]
+    end = [r[:] for r in bed]
+    v20 = (0.0, 0.0, 0.0) if at_rest else END_V20
+    vin = (0.0, 0.0, 0.0) if at_rest else END_VIN
+    end[19] = [20, 1, D / 2, M, 19.5 * D, 0.0, TOP + 5 * D, *v20, 0.0]
+    end[20][6] = TOP - 2.5 * D
+    inc1 = [INC, 1, D / 2, M_IN, 30.5 * D, 0.0, TOP + 0.4 * D, *vin, 0.0]
+    cols = _header(ATOM_COLUMNS, geometry)
+    (run / "dump.full").write_text(_snapshot(0, cols, bed + [inc0], geometry)
+                                   + _snapshot(500, cols, bed + [inc0], geometry)
+                                   + _snapshot(1000, cols, end + [inc1], geometry))
+    inc_cols = _header(["id", "radius", "mass", "x", "z", "vx", "vz", "omegay"], geometry)
+    text = ""
+    for k in range(101):
+        t = k * 1e-5
+        if t < 0.0005:
+            row = [INC, D / 2, M_IN, 4.9 * t, TOP + 10 * D - 1.0 * t - 0.5 * G_M_S2 * t * t, 4.9, -1.0 - G_M_S2 * t, 0]
+        else:
+            row = [INC, D / 2, M_IN, 0.003, TOP + 2 * D + (t - 0.0005) * 1.0, 2.0, 1.0, 0.0]
+        text += _snapshot(10 * k, inc_cols, [row], geometry)
+    (run / "dump.incident").write_text(text)
+    mot_cols = _header(["id", "radius", "mass", "x", "z", "vx", "vz"], geometry)
+    (run / "dump.motion").write_text("".join(
+        _snapshot(step, mot_cols, [[20, D / 2, M, 19.5 * D, TOP + h * D, 0.3, 0.4],
+                                   [INC, D / 2, M_IN, 0.003, TOP + (h + 2) * D, 2.0, 1.0]], geometry)
+        for step, h in ((100, 0.2), (200, 0.7), (300, 1.3), (400, 2.5))))
+    if pairs:
+        (run / "dump.pairs").write_text(_pairs(geometry))
+    sp = {"kind": "impact", "id": run.name, "numerics": {"timestep_s": DT}, "incident": {"id": INC},
+          "derived": {"bed_length_m": L, "target_x_m": 20 * D, "launch": {"vx_m_s": 4.9, "vz_m_s": -1.0}},
+          "point": {"grains": {"diameter_mean_m": D}, "impact": {"incident_velocity_m_s": 5.0},
+                    "analysis": {}, "shortcuts": {"geometry": geometry}}}
+    (run / "statepoint.json").write_text(json.dumps(sp))
+    return run
+
+
+def _scalars(out):
+    return {k: v for k, v in out.items() if not isinstance(v, (list, dict))}
+
+
+def test_every_number_of_a_constructed_run(tmp_path):
+    out = analyse_impact(make_run(tmp_path))
+    ke_end = 0.5 * M * sum(v * v for v in END_V20) + 0.5 * M_IN * sum(v * v for v in END_VIN)
+    assert out["ke_in_j"] == pytest.approx(0.5 * M_IN * 25.0)
+    assert out["ke_end_j"] == pytest.approx(ke_end)
+    assert out["energy_ratio"] == pytest.approx(M_IN * 25.0 / (2 * ke_end))
+    assert out["t_end_s"] == pytest.approx(1000 * DT)
+    assert [t for t, _ in out["kinetic_energy_j"]] == pytest.approx([0.0, 500 * DT, 1000 * DT])
+    ke_start = 0.5 * M_IN * (4.9**2 + 1.0)
+    assert [e for _, e in out["kinetic_energy_j"]] == pytest.approx([ke_start, ke_start, ke_end])
+    assert out["geometry"] == "monolayer"
+    assert out["analysis"]["ejection_height_diameters"] == 1.0
+    # one ejectum (grain 20; the incident grain in the motion dump is not one)
+    assert (out["n_ej"], out["n_left"], out["n_returned"], out["n_pulled_back"]) == (1, 1, 0, 0)
+    (grain,) = out["ejecta"]
+    assert grain["id"] == 20 and grain["diameter_m"] == pytest.approx(D)
+    assert grain["left_time_s"] == pytest.approx(200 * DT)  # first sample above h_lift = 0.5 <d>
+    assert grain["ejection_time_s"] == pytest.approx(300 * DT)  # first above h_ej = 1 <d>
+    assert grain["max_height_m"] == pytest.approx(2.5 * D)
+    assert out["v_ej_t_end"] == pytest.approx(math.sqrt(sum(v * v for v in END_V20)))
+    assert out["v_ej_launch"] == pytest.approx(0.5) and out["v_ej_all_left"] == pytest.approx(0.5)
+    # the surfaces leave the incident grain out (it starts above grain 20 and ends low in the bed)
+    assert max(out["surface_before"]["z_m"]) == pytest.approx(TOP)
+    assert len(out["surface_after"]["x_m"]) == len(out["surface_after"]["z_m"]) == len(out["surface_before"]["x_m"])
+    assert out["rim_height_m"] == 0.0
+    assert out["crater_depth_m"] == pytest.approx(2 * D, rel=0.05)
+    # the contact network: the bridges near the target form one chain of three grains
+    assert (out["n_tension"], out["n_compression"]) == (3, 1)
+    assert out["n_tension_chains_near_crater"] == 1 and out["tension_chain_max_grains"] == 3
+
+
+def test_disks_read_as_the_monolayer(tmp_path):
+    mono = analyse_impact(make_run(tmp_path, "monolayer"))
+    disks = analyse_impact(make_run(tmp_path, "disks"))
+    assert disks["geometry"] == "disks"
+    a, b = _scalars(mono), _scalars(disks)
+    assert a.keys() == b.keys()
+    for key in a:
+        if key == "geometry":
+            continue
+        assert b[key] == pytest.approx(a[key], nan_ok=True), key
+    pd.testing.assert_frame_equal(pd.DataFrame(disks["ejecta"]), pd.DataFrame(mono["ejecta"]))
+    assert disks["surface_after"]["z_m"] == pytest.approx(mono["surface_after"]["z_m"])
+
+
+def test_analysis_overrides_apply(tmp_path):
+    out = analyse_impact(make_run(tmp_path), {"ejection_height_diameters": 3.0})
+    assert out["analysis"]["ejection_height_diameters"] == 3.0
+    assert out["n_ej"] == 0 and out["n_left"] == 1  # it rose to 2.5 <d> only
+
+
+def test_nothing_moving_at_the_end_is_an_infinite_energy_ratio(tmp_path):
+    out = analyse_impact(make_run(tmp_path, at_rest=True))
+    assert out["ke_end_j"] == 0.0 and out["energy_ratio"] == math.inf
+
+
+def test_a_run_without_pairs_has_no_network_numbers(tmp_path):
+    out = analyse_impact(make_run(tmp_path, pairs=False))
+    assert "n_tension" not in out and out["n_ej"] == 1
+
+
+def test_stack_of_snapshots(tmp_path):
+    run = make_run(tmp_path)
+    frame = _stack(run / "dump.motion", DT)
+    assert list(frame.index) == list(range(8))
+    assert list(frame.time) == pytest.approx([t * DT for t in (100, 100, 200, 200, 300, 300, 400, 400)])
+    (run / "dump.empty").write_text("")
+    with pytest.raises(ValueError, match="no snapshots"):
+        _stack(run / "dump.empty", DT)
+
+
+# ------------------------------------------------------------------------------- the incident grain
+
+FLAT = SurfaceProfile(x_m=(np.arange(8) + 0.5) * 0.125, z_m=np.zeros(8), length_m=1.0, window_m=0.5)
+
+
+def _track(rows):
+    return pd.DataFrame(rows, columns=["time", "x", "z", "vx", "vz"])
+
+
+def _free(t, launch):
+    return launch["vz_m_s"] - G_M_S2 * t
+
+
+def test_no_contact_leaves_every_number_undefined():
+    launch = {"vx_m_s": 4.0, "vz_m_s": -1.0}
+    t = np.arange(0.0, 0.01, 0.001)
+    out = incident_stats(_track(np.column_stack([t, 4.0 * t, 1.0 - t, np.full_like(t, 4.0), _free(t, launch)])),
+                         FLAT, launch, 0.25, 100.0)
+    assert out == {"impact_time_s": out["impact_time_s"], "impact_speed_m_s": out["impact_speed_m_s"],
+                   "impact_angle_deg": out["impact_angle_deg"], "rebounded": False, "e_r": out["e_r"],
+                   "rebound_speed_m_s": out["rebound_speed_m_s"], "rebound_angle_deg": out["rebound_angle_deg"],
+                   "rebound_time_s": out["rebound_time_s"]}
+    assert all(math.isnan(v) for k, v in out.items() if k != "rebounded")
+
+
+def test_a_departure_of_exactly_one_percent_is_not_yet_contact():
+    """V_in 100: vx off the free flight by exactly 1.0 at sample 1, by 2.0 from sample 2."""
+    launch = {"vx_m_s": 4.0, "vz_m_s": -1.0}
+    rows = []
+    for k, vx in enumerate((4.0, 5.0, 6.0, 6.0)):
+        t = k * 0.001
+        rows.append([t, 4.0 * t, 1.0, vx, _free(t, launch)])
+    out = incident_stats(_track(rows), FLAT, launch, 0.25, 100.0)
+    assert out["impact_time_s"] == 0.002
+    assert out["impact_speed_m_s"] == pytest.approx(math.hypot(5.0, _free(0.001, launch)))
+
+
+def test_impact_at_the_first_sample_and_its_angle():
+    launch = {"vx_m_s": 4.0, "vz_m_s": -1.0}
+    rows = [[0.0, 0.0, 1.0, 9.0, -3.0], [0.001, 0.01, 1.0, 4.0, _free(0.001, launch)]]
+    out = incident_stats(_track(rows), FLAT, launch, 0.25, 5.0)
+    assert out["impact_time_s"] == 0.0
+    assert out["impact_speed_m_s"] == pytest.approx(math.hypot(9.0, 3.0))  # the first sample itself
+    assert out["impact_angle_deg"] == pytest.approx(math.degrees(math.atan2(3.0, 9.0)))  # below horizontal: > 0
+
+
+def test_rebound_is_the_first_sample_above_the_height_moving_up():
+    """After contact: up inside the bed (below h), then resting above h (vz = 0), then rising above h."""
+    launch = {"vx_m_s": 4.0, "vz_m_s": -1.0}
+    rows = [[0.000, 0.00, 0.50, 4.0, _free(0.0, launch)],
+            [0.001, 0.10, 0.40, 4.0, 0.75],   # contact begins, deflected upwards well above the surface
+            [0.002, 0.12, 0.125, 1.0, 0.5],   # moving up inside the bed, below h = 0.25
+            [0.003, 0.14, 0.25, 1.0, 0.5],    # exactly at h: not above it
+            [0.004, 0.16, 0.375, 1.0, 0.0],   # above h, at rest (on a heap)
+            [0.005, 0.18, 0.5, 3.0, 4.0]]     # above h, moving up: the rebound
+    out = incident_stats(_track(rows), FLAT, launch, 0.25, 5.0)
+    assert out["impact_time_s"] == 0.001
+    assert out["rebounded"] and out["rebound_time_s"] == 0.005
+    assert out["rebound_speed_m_s"] == 5.0
+    assert out["rebound_angle_deg"] == pytest.approx(math.degrees(math.atan2(4.0, 3.0)))
+    assert out["e_r"] == pytest.approx(5.0 / math.hypot(4.0, -1.0))
+
+
+def test_rebound_height_is_over_the_local_surface():
+    raised = SurfaceProfile(x_m=FLAT.x_m, z_m=np.full(8, 10.0), length_m=1.0, window_m=0.5)
+    launch = {"vx_m_s": 4.0, "vz_m_s": -1.0}
+    rows = [[0.0, 0.0, 11.0, 4.0, -1.0], [0.001, 0.1, 10.0, 1.0, 0.5], [0.002, 0.1, 10.125, 1.0, 0.5],
+            [0.003, 0.1, 10.5, 1.0, 0.5]]
+    out = incident_stats(_track(rows), raised, launch, 0.25, 5.0)
+    assert out["rebound_time_s"] == 0.003
+
+
+# ------------------------------------------------------------------------------------------ ejecta
+
+H = 0.25  # ejection height
+LIFT = 0.125
+
+
+def _motion(rows):
+    return pd.DataFrame(rows, columns=["time", "id", "radius", "x", "z", "vx", "vz"])
+
+
+def test_exact_heights_and_rests_are_not_crossings():
+    rows = [[0.0, 1, 0.05, 0.1, 0.25, 0.0, 1.0],     # grain 1: exactly at h_ej, moving up: not ejected
+            [0.0, 2, 0.05, 0.3, 0.5, 0.0, 0.0],      # grain 2: above h_ej but at rest: not a crossing
+            [0.001, 2, 0.05, 0.3, 0.5, 0.0, 0.0],
+            [0.0, 3, 0.05, 0.5, 0.125, 0.0, 1.0],    # grain 3: exactly at h_lift: has not left
+            [0.0, 4, 0.05, 0.7, 0.2, 0.0, 1.0]]      # grain 4: between h_lift and h_ej: left, not ejected
+    table = ejecta_table(_motion(rows), FLAT, 99, H, LIFT)
+    assert list(table.id) == [1, 4]
+    assert list(table.ejected) == [False, False]
+
+
+def test_default_lift_height_is_the_ejection_height():
+    rows = [[0.0, 4, 0.05, 0.7, 0.2, 0.0, 1.0], [0.0, 5, 0.05, 0.8, 0.375, 0.0, 1.0]]
+    table = ejecta_table(_motion(rows), FLAT, 99, H)
+    assert list(table.id) == [5] and list(table.ejected) == [True]
+
+
+def test_nothing_left_gives_the_columns():
+    empty = ejecta_table(_motion([]), FLAT, 99, H, LIFT)
+    assert list(empty.columns) == EJECTA_COLUMNS and empty.empty
+    only_incident = ejecta_table(_motion([[0.0, 99, 0.05, 0.1, 1.0, 0.0, 1.0]]), FLAT, 99, H, LIFT)
+    assert list(only_incident.columns) == EJECTA_COLUMNS and only_incident.empty
+    resting = ejecta_table(_motion([[0.0, 1, 0.05, 0.1, 0.0, 0.0, 0.0]]), FLAT, 99, H, LIFT)
+    assert list(resting.columns) == EJECTA_COLUMNS and resting.empty
+
+
+def test_returns_pull_backs_and_the_final_snapshot():
+    vz = 0.5
+    back = PULL_BACK_FRACTION * (2.0 * vz / G_M_S2)  # exactly the limit
+    rows = [
+        # grain 1: leaves at t = 0 with vz 0.5, back below h_lift moving down after exactly 0.8 of its flight
+        [0.0, 1, 0.05, 0.1, 0.375, 0.0, vz], [back, 1, 0.05, 0.1, 0.0625, 0.0, -0.5],
+        # grain 2: leaves, comes down below h_lift but still moving up (knocked), then down: returns at 0.003
+        [0.0, 2, 0.05, 0.3, 0.375, 0.0, vz], [0.002, 2, 0.05, 0.3, 0.0625, 0.0, 0.5],
+        [0.003, 2, 0.05, 0.3, 0.0625, 0.0, -0.5],
+        # grain 3: leaves, then back at rest below h_lift exactly at it (vz 0): no return seen in motion
+        [0.0, 3, 0.05, 0.5, 0.375, 0.0, vz], [0.002, 3, 0.05, 0.5, 0.125, 0.0, -0.5],
+        [0.003, 3, 0.05, 0.5, 0.0625, 0.0, 0.0],
+        # grain 4: leaves and is still up at the end (not in the bed in the final snapshot)
+        [0.0, 4, 0.05, 0.7, 0.375, 0.0, vz],
+    ]
+    final = pd.DataFrame({"id": [1, 2, 3, 4], "x": [0.1, 0.3, 0.5, 0.7], "z": [0.0, 0.0, 0.0, 0.125],
+                          "vx": [0.0, 0.0, 0.0, 0.3], "vy": [0.0, 0.0, 0.0, 0.12], "vz": [0.0, 0.0, 0.0, 0.4]})
+    table = ejecta_table(_motion(rows), FLAT, 99, H, LIFT, final=final).set_index("id")
+    assert table.return_time_s[1] == back and not table.pulled_back[1]
+    assert table.return_time_s[2] == 0.003
+    assert math.isnan(table.return_time_s[3]) and table.returned[3]  # back in the bed in the final snapshot
+    assert not table.returned[4]  # exactly at h_lift at t_end is not below it
+    assert table.speed_t_end_m_s[4] == pytest.approx(math.sqrt(0.3**2 + 0.12**2 + 0.4**2))
+    assert table.diameter_m[1] == 0.1
+    assert table.max_height_m[1] == 0.375
+    assert table.ejected.tolist() == [True, True, True, True]
+    no_final = ejecta_table(_motion(rows), FLAT, 99, H, LIFT).set_index("id")
+    assert no_final.speed_t_end_m_s.dtype == float and no_final.speed_t_end_m_s.isna().all()
+    assert not no_final.returned[3]
+
+
+def test_ejecta_table_ids_and_order():
+    rows = [[0.0, 7.0, 0.05, 0.1, 0.375, 0.0, 1.0], [0.0, 3.0, 0.05, 0.2, 0.375, 0.0, 1.0]]
+    table = ejecta_table(_motion(rows), FLAT, 99, H, LIFT)
+    assert list(table.columns) == EJECTA_COLUMNS
+    assert table.id.dtype == np.int64 and list(table.id) == [3, 7]
+    assert list(table.index) == [0, 1]
+
+
+def test_ejection_summary_counts_and_defaults():
+    rows = [[0.0, 1, 0.05, 0.1, 0.375, 0.3, 0.4], [0.002, 1, 0.05, 0.1, 0.0625, 0.0, -0.5],
+            [0.0, 2, 0.05, 0.3, 0.375, 0.6, 0.8], [0.0, 3, 0.05, 0.5, 0.2, 0.0, 1.0]]
+    final = pd.DataFrame({"id": [1, 2, 3], "x": [0.1, 0.3, 0.5], "z": [0.0, 1.0, 0.0], "vx": [0.0, 1.0, 0.0],
+                          "vy": [0.0, 0.0, 0.0], "vz": [0.0, 0.0, 0.0]})
+    table = ejecta_table(_motion(rows), FLAT, 99, H, LIFT, final=final)
+    s = ejection_summary(table)  # the default definition is the launch speed
+    assert s["v_ej"] == s["v_ej_launch"] == pytest.approx(0.75)
+    assert s["v_ej_t_end"] == pytest.approx(0.5)  # grain 1 at rest, grain 2 at 1 m/s
+    assert (s["n_ej"], s["n_left"], s["n_returned"], s["n_pulled_back"], s["n_ej_pulled_back"]) == (2, 3, 2, 1, 1)
+    for empty in (table.iloc[:0], pd.DataFrame()):
+        e = ejection_summary(empty)
+        assert (e["n_ej"], e["n_left"], e["n_returned"], e["n_pulled_back"], e["n_ej_pulled_back"]) == (0, 0, 0, 0, 0)
+        assert math.isnan(e["v_ej"]) and math.isnan(e["v_ej_t_end"]) and math.isnan(e["ejection_angle_deg"])
+
+
+# ------------------------------------------------------------------------------------------ craters
+
+def _profiles(fall):
+    before = SurfaceProfile(x_m=(np.arange(16) + 0.5) / 16, z_m=np.ones(16), length_m=1.0, window_m=0.25)
+    return before, SurfaceProfile(before.x_m, before.z_m - np.asarray(fall, float), 1.0, 0.25)
+
+
+def test_no_crater_gives_zeros():
+    before, after = _profiles(np.zeros(16))
+    c = crater(before, after, 0.5, 0.25)
+    assert c == {"crater_width_m": 0.0, "crater_depth_m": 0.0, "crater_area_m2": 0.0,
+                 "crater_centre_x_m": c["crater_centre_x_m"], "rim_height_m": 0.0}
+    assert math.isnan(c["crater_centre_x_m"])
+
+
+def test_rim_height_is_the_largest_rise():
+    fall = np.zeros(16)
+    fall[3] = -0.125
+    assert crater(*_profiles(fall), 0.5, 0.25)["rim_height_m"] == 0.125
+
+
+def test_a_fall_of_exactly_the_threshold_is_no_crater():
+    fall = np.zeros(16)
+    fall[8] = 0.25
+    assert crater(*_profiles(fall), 0.53125, 0.25)["crater_width_m"] == 0.0
+    fall[7] = 0.5  # a crater one bin wide; its neighbour at exactly the threshold is not part of it
+    c = crater(*_profiles(fall), 0.53125, 0.25)
+    assert c["crater_width_m"] == 1 / 16 and c["crater_depth_m"] == 0.5
+
+
+def test_crater_found_beside_the_target():
+    """The deepest bin within two bins of the target starts the crater, on either side; farther is not looked at."""
+    for side in (-2, -1, 1, 2):
+        fall = np.zeros(16)
+        fall[4 + side] = 0.5
+        c = crater(*_profiles(fall), (4 + 0.5) / 16, 0.25)
+        assert c["crater_centre_x_m"] == (4 + side + 0.5) / 16, side
+    fall = np.zeros(16)
+    fall[4 + 3] = 0.5
+    fall[4 - 3] = 0.5
+    assert crater(*_profiles(fall), (4 + 0.5) / 16, 0.25)["crater_width_m"] == 0.0
+    # two craters near the target: the deeper one is taken, whatever its index
+    fall = np.zeros(16)
+    fall[3], fall[5] = 0.75, 0.5
+    c = crater(*_profiles(fall), (4 + 0.5) / 16, 0.25)
+    assert c["crater_depth_m"] == 0.75 and c["crater_centre_x_m"] == 3.5 / 16
+
+
+def test_crater_off_the_middle_of_the_bed():
+    fall = np.zeros(16)
+    fall[2:4] = [0.5, 1.0]
+    c = crater(*_profiles(fall), 0.2, 0.25)
+    assert c["crater_centre_x_m"] == 3.5 / 16 and c["crater_width_m"] == 2 / 16
+    assert c["crater_area_m2"] == 1.5 / 16
+
+
+def test_surface_after_keeps_the_bins_and_leaves_out_the_airborne():
+    x = (np.arange(8) + 0.5) * 0.125
+    before = surface_profile(x, np.zeros(8), np.full(8, 0.0625), 1.0, 0.25, bin_width_m=0.125)
+    last = pd.DataFrame({"id": [1, 2, 3, 99], "x": [0.0625, 0.5625, 0.8125, 0.3125],
+                         "z": [0.0, 0.125, 0.5, 0.0], "radius": 0.0625})
+    after = surface_after(last, before, 99, 0.125)
+    assert after.bin_width_m == before.bin_width_m and after.x_m.size == before.x_m.size
+    # grain 2 exactly at h_lift is still in the bed; grain 3 is airborne; the incident grain is left out
+    assert after.at(0.5625) == 0.1875
+    assert after.at(0.8125) < 0.5
+
+
+def test_kinetic_energy_counts_every_component():
+    f = pd.DataFrame({"mass": [2.0], "vx": [0.5], "vy": [3.0], "vz": [0.25]})
+    assert kinetic_energy_j(f) == pytest.approx(0.5 * 2.0 * (0.25 + 9.0 + 0.0625))
