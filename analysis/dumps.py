@@ -514,12 +514,14 @@ def _data_lines(r: _Reader, path: PathLike, k: _Kind, n: int, count_line: int) -
 
 
 def _iter_snapshots(
-    path: PathLike, kind: str, columns: Sequence[str] | None, allow_nan: bool, only: int | None = None
+    path: PathLike, kind: str, columns: Sequence[str] | None, allow_nan: bool, only: int | None = None,
+    raw: bool = False,
 ):
     """Yield (timestep, box, boundary, frame, header_line) for kind 'atoms'/'local'.
 
     With ``only`` set, the data lines of snapshots at other timesteps are only
-    checked for being complete (frame None), not parsed."""
+    checked for being complete (frame None), not parsed. With ``raw``, frame is the
+    (array, column names) pair: building a DataFrame per snapshot costs more than parsing it."""
     k = _Kind.of(kind)
     int_cols = _INT_ATOM_COLUMNS if kind == "atoms" else _INT_LOCAL_COLUMNS
     with _open_text(path) as f:
@@ -539,7 +541,7 @@ def _iter_snapshots(
             _check_integers(r, arr, first, names, int_cols)
             if kind == "atoms" and "id" in names:
                 arr = _sort_by_id(r, arr, first, names.index("id"))
-            yield timestep, box, boundary, _to_frame(arr, names, int_cols), header_line
+            yield timestep, box, boundary, ((arr, names) if raw else _to_frame(arr, names, int_cols)), header_line
 
 
 # --------------------------------------------------------------------------- dump custom
@@ -559,6 +561,31 @@ def iter_dump(path: PathLike, *, allow_nan: bool = False) -> Iterator[Snapshot]:
 def read_dump(path: PathLike, *, allow_nan: bool = False) -> list[Snapshot]:
     """All snapshots of a ``dump custom`` file, in file order."""
     return list(iter_dump(path, allow_nan=allow_nan))
+
+
+def read_dump_stacked(path: PathLike, *, allow_nan: bool = False) -> pd.DataFrame:
+    """Every snapshot of a ``dump custom`` file as one long frame with a ``timestep`` column.
+
+    The same rows as concatenating :func:`read_dump`'s frames, in one allocation: an impact's motion
+    dump has hundreds of snapshots, and a DataFrame per snapshot was most of the analysis time. An empty
+    file gives an empty frame; a snapshot with other columns than the first is a format error."""
+    blocks: list[np.ndarray] = []
+    steps: list[np.ndarray] = []
+    names: list[str] | None = None
+    for timestep, _box, _boundary, (arr, cols), header_line in _iter_snapshots(path, "atoms", None, allow_nan,
+                                                                               raw=True):
+        if names is None:
+            names = list(cols)
+        elif list(cols) != names:
+            raise DumpFormatError(path, header_line, f"columns {' '.join(cols)} differ from the first "
+                                  f"snapshot's {' '.join(names)}")
+        blocks.append(arr)
+        steps.append(np.full(len(arr), timestep, dtype=np.int64))
+    if names is None:
+        return pd.DataFrame({"timestep": np.empty(0, np.int64)})
+    frame = _to_frame(np.concatenate(blocks), names, _INT_ATOM_COLUMNS)
+    frame["timestep"] = np.concatenate(steps)
+    return frame
 
 
 def read_dump_at(path: PathLike, timestep: int, *, allow_nan: bool = False) -> Snapshot:

@@ -47,7 +47,7 @@ import pandas as pd
 from .constants import G_M_S2
 from .contacts import PAIR_KEYWORDS, contact_frame, network_stats
 from .definitions import definitions
-from .dumps import pair_gran_local_columns, read_dump, read_local_dump
+from .dumps import pair_gran_local_columns, read_dump, read_dump_stacked, read_local_dump
 from .files import DUMP_FULL, DUMP_INCIDENT, DUMP_MOTION, DUMP_PAIRS, read_statepoint
 from .plane import geometry_of, to_plane
 from .surface import SurfaceProfile, surface_profile
@@ -58,14 +58,12 @@ DEPARTURE_TOLERANCE = 0.01
 
 def _stack(path: Path, dt_s: float, geometry: str = "monolayer") -> pd.DataFrame:
     """All snapshots of a dump as one long frame with a time column, in the monolayer's axes."""
-    frames = []
-    for snap in read_dump(path):
-        f = to_plane(snap.atoms, geometry).copy()
-        f["time"] = snap.timestep * dt_s
-        frames.append(f)
-    if not frames:
+    stacked = read_dump_stacked(path)
+    if stacked.empty:
         raise ValueError(f"{path}: no snapshots")
-    return pd.concat(frames, ignore_index=True)
+    frame = to_plane(stacked.drop(columns="timestep"), geometry).copy()
+    frame["time"] = stacked.timestep.to_numpy() * dt_s
+    return frame
 
 
 def pre_impact_surface(first_full: pd.DataFrame, incident_id: int, length_m: float,

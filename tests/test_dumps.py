@@ -21,6 +21,7 @@ from analysis.dumps import (
     pair_gran_local_columns,
     read_dump,
     read_dump_at,
+    read_dump_stacked,
     read_local_dump,
     read_vtk,
     write_vtk,
@@ -112,6 +113,23 @@ def test_iter_dump_streams():
     first = next(it)
     assert first.timestep == 0
     assert sum(1 for _ in it) == len(TIMESTEPS) - 1
+
+
+def test_read_dump_stacked_is_the_snapshots_concatenated():
+    snaps = read_dump(ATOMS)
+    stacked = read_dump_stacked(ATOMS)
+    expected = pd.concat([s.atoms.assign(timestep=s.timestep) for s in snaps], ignore_index=True)
+    pd.testing.assert_frame_equal(stacked, expected)
+    assert stacked.id.dtype == np.int64 and sorted(set(stacked.timestep)) == TIMESTEPS
+
+
+def test_read_dump_stacked_refuses_a_snapshot_with_other_columns_and_reads_an_empty_file(tmp_path):
+    lines = _lines(ATOMS)
+    second = lines[ATOM_LINES:2 * ATOM_LINES]
+    second[8] = second[8].replace(" vx", " wx")
+    err = _error(_write(tmp_path, lines[:ATOM_LINES] + second), reader=read_dump_stacked)
+    assert "differ from the first snapshot" in str(err)
+    assert read_dump_stacked(_write(tmp_path, [], "empty.dump")).empty
 
 
 def test_read_dump_at():
