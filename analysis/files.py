@@ -36,6 +36,10 @@ from typing import Any
 
 SWEEP = "sweep.json"
 HISTORY = "history.csv"
+HISTORY_COLUMNS = ("started_utc", "wall_s", "tool_s", "impacts_done", "impacts_failed", "beds_failed", "jobs",
+                   "host", "ended")
+"""history.csv: one row per local `campaign run`; ended is finished or interrupted (an interrupted run
+records only its wall time, -j and host)."""
 STATEPOINT = "statepoint.json"
 STATUS = "status.json"
 SPLASH = "splash.json"

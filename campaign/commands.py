@@ -18,7 +18,7 @@ import pandas as pd
 
 from analysis.claims import claims_table, claims_text
 from analysis.experiments import experiments_table, experiments_text
-from analysis.files import HISTORY, SPLASH, STATEPOINT, SWEEP
+from analysis.files import HISTORY, HISTORY_COLUMNS, SPLASH, STATEPOINT, SWEEP
 from analysis.tables import write_frame, write_tables
 from analysis.transport import write_splash_functions
 
@@ -30,7 +30,7 @@ from .plan import Plan
 from .render import template_hash
 from .runs import damage, is_done
 from .texts import plan_frame, splash_functions_text, summary_text
-from .workspace import DONE, FAILED, Workspace, atomic_write_json, read_json
+from .workspace import DONE, FAILED, Workspace, atomic_write_json, atomic_write_text, read_json
 
 
 def cmd_plan(plan: Plan, root: Path, args: argparse.Namespace) -> int:
@@ -103,7 +103,14 @@ def _run_here(plan: Plan, ws: Workspace, executor: Executor, args: argparse.Name
     started, started_utc = time.monotonic(), time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
     with ws.lock():
         atomic_write_json(ws.root / SWEEP, plan.sweep.model_dump())
-        outcome = executor.run(plan, ws)
+        try:
+            outcome = executor.run(plan, ws)
+        except BaseException:  # interrupted or killed by a signal: the wall time spent is still spent
+            _append_history(ws, {"started_utc": started_utc,
+                                 "wall_s": round(time.monotonic() - started + plan.planning_s, 2),
+                                 "jobs": getattr(args, "jobs", None), "host": platform.node(),
+                                 "ended": "interrupted"})
+            raise
         finishing = time.monotonic()
         tables = _tables_after(plan, ws)
         own = plan.planning_s + outcome.tool_time_s + time.monotonic() - finishing
@@ -111,7 +118,7 @@ def _run_here(plan: Plan, ws: Workspace, executor: Executor, args: argparse.Name
         _append_history(ws, {"started_utc": started_utc, "wall_s": round(wall, 2), "tool_s": round(own, 2),
                              "impacts_done": outcome.impacts_done, "impacts_failed": len(outcome.impacts_failed),
                              "beds_failed": len(outcome.beds_failed), "jobs": getattr(args, "jobs", None),
-                             "host": platform.node()})
+                             "host": platform.node(), "ended": "finished"})
     print(summary_text(tables["summary"]))
     print(f"\ncampaign wall time {wall:.1f} s; the tool's own work (planning, rendering, checks, parsing, "
           f"tables) {own:.1f} s = {100 * own / max(wall, 1e-9):.1f}% of it")
@@ -124,9 +131,15 @@ def _append_history(ws: Workspace, row: dict) -> None:
     """One line per local campaign run, appended: how long the campaign took here is a record, not
     a number remembered from a terminal (docs/reproduction.md quotes it)."""
     path = ws.root / HISTORY
-    frame = pd.DataFrame([row])
     try:
-        frame.to_csv(path, mode="a", header=not path.exists(), index=False)
+        if path.exists():
+            old = pd.read_csv(path)
+            if set(row) - set(old.columns):  # a newer column: rewrite the file with it, old rows left empty
+                atomic_write_text(path, pd.concat([old, pd.DataFrame([row])], ignore_index=True).to_csv(index=False))
+                return
+            pd.DataFrame([row]).reindex(columns=old.columns).to_csv(path, mode="a", header=False, index=False)
+        else:
+            pd.DataFrame([row], columns=HISTORY_COLUMNS).to_csv(path, index=False)
     except OSError as exc:
         print(f"campaign: could not append to {path} ({exc.strerror})", file=sys.stderr)
 
