@@ -25,7 +25,7 @@ from analysis.splash import analyse_impact, ejecta_table, incident_stats
 from analysis.stats import t_quantile_95, t_quantiles_95
 from analysis.surface import surface_profile
 from analysis.transport import ejection_fit, linear_fit
-from campaign.bedgen import truncated_normal
+from campaign.bedgen import loose_packing, truncated_normal
 from campaign.errors import SpecError
 from campaign.spec import SECTIONS, Sweep, parse_sweep
 
@@ -201,6 +201,37 @@ def test_grain_diameters_are_truncated_at_the_set_number_of_deviations():
     assert (np.abs(z) > 1.9).mean() > 0.005  # the tails reach 2 sigma, not 1
     # the standard deviation of a normal truncated at +-2 sigma is 0.8796 of the untruncated one
     assert z.std() == pytest.approx(0.87963, abs=0.005)
+
+
+@pytest.mark.parametrize("sigma", [1.5, 2.0])
+def test_a_bed_draws_its_diameters_truncated_at_the_sweeps_sigma(sigma):
+    """The bed generator passes the sweep's truncation on (a bed cut at 1 sigma whatever is set fails)."""
+    packing = loose_packing(7, 5000, 2.5e-4, 5e-5, sigma, 100, 2.0)
+    z = (packing.diameters_m - 2.5e-4) / 5e-5
+    assert len(z) == 5000 and np.abs(z).max() <= sigma and np.abs(z).max() > sigma - 0.1
+
+
+PHYSICAL_LIMITS = [
+    # (section, field, the largest or smallest value physics allows, a value just past it)
+    ("material", "restitution_coefficient", 1.0, 1.0001),
+    ("material", "poissons_ratio", 0.4999, 0.5),
+    ("impact", "incident_angle_deg", 89.9, 90.0),
+    ("numerics", "timestep_fraction", 0.001, 0.0009),
+]
+"""Bounds written as literals, not read from the schema: a bound widened in the schema (e <= 10) would
+otherwise move the generated tests with it."""
+
+
+@pytest.mark.parametrize("section, field, allowed, refused", PHYSICAL_LIMITS,
+                         ids=[f"{s}.{f}" for s, f, _, _ in PHYSICAL_LIMITS])
+def test_physical_limits_are_the_schemas(sweep_dict, section, field, allowed, refused):
+    data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in sweep_dict.items()}
+    data[section] = {**data.get(section, {}), field: allowed}
+    parse_sweep(data)
+    data[section] = {**data[section], field: refused}
+    with pytest.raises(SpecError) as err:
+        parse_sweep(data)
+    assert any(m.startswith(f"{section}.{field}") for m in err.value.messages), err.value.messages
 
 
 def _bounds() -> list[tuple[str, str, str, float, bool]]:
