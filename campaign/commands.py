@@ -308,6 +308,12 @@ def reanalyse(plan: Plan, ws: Workspace, only_changed: bool = False) -> list[str
 
 
 def cmd_report(plan: Plan, root: Path, args: argparse.Namespace) -> int:
+    if args.case is not None and not any(args.case in (r.id, r.case_id) for r in plan.impacts):
+        raise UsageError(f"--case {args.case}: no impact or case of this name in the sweep (`campaign plan "
+                         f"{args.sweep}` lists run_id and case_id)")
+    if not root.is_dir():  # a mistyped --workspace must not become a new, empty workspace with tables
+        raise UsageError(f"{root}: no workspace there (nothing of this sweep has run in it); `campaign run "
+                         f"{args.sweep}` makes it, or give the --workspace a campaign ran in")
     ws = Workspace(root)
     try:
         with ws.lock():
@@ -317,9 +323,6 @@ def cmd_report(plan: Plan, root: Path, args: argparse.Namespace) -> int:
 
 
 def _report(plan: Plan, ws: Workspace, args: argparse.Namespace) -> int:
-    if args.case is not None and not any(args.case in (r.id, r.case_id) for r in plan.impacts):
-        raise UsageError(f"--case {args.case}: no impact or case of this name in the sweep (`campaign plan "
-                         f"{args.sweep}` lists run_id and case_id)")
     if not args.tables_only:
         for line in reanalyse(plan, ws):
             print(f"campaign: could not re-analyse {line}", file=sys.stderr)
