@@ -9,9 +9,10 @@ name: dun2022_disks
 description: the paper's 280-impact campaign as 2D disks of unit thickness at the paper's E = 70 GPa
 
 bed:
-  # a disk column 50 <d> deep weighs 0.064 N per metre: settled at E = 1e9 Pa its deepest contacts
-  # overlap under 1% of <d> before the x10 relaxation stages bring the bed to 70 GPa
-  settle_youngs_modulus_pa: 1.0e9
+  # settled directly at the paper's E (no soft settle): relaxing a bed settled at 1e9 Pa in x10
+  # stages to 70 GPa lost atoms (LIGGGHTS "Lost atoms") in the first stage on 4 of 5 seeds (2026-12-16),
+  # and a disk bed at 70 GPa has a time step no shorter than the monolayer's soft beds
+  settle_youngs_modulus_pa: null
 
 numerics:
   stiffness_policy: paper
