@@ -324,8 +324,8 @@ def cost_row(ws: Workspace) -> list[str]:
         wall, single, jobs = "not recorded", "not recorded", "not recorded"
     else:
         wall = f"{duration(hist['total_wall_s'])} over {hist['invocations']} `campaign run`"
-        single = (f"{duration(hist['single_wall_s'])}, {hist['single_impacts']} impacts, "
-                  f"-j {hist['single_jobs']} on {hist['single_host']}, started {hist['single_started']}")
+        single = (f"{duration(hist['single_wall_s'])}, {count(hist['single_impacts'])} impacts, "
+                  f"-j {count(hist['single_jobs'])} on {hist['single_host']}, started {hist['single_started']}")
         jobs = f"-j {hist['jobs']} on {hist['hosts']}"
     return [ws.regime.key, shown_path(ws.path), str(impacts), str(n_beds), wall, single, jobs,
             duration(cpu_sum(runs)), duration(cpu_sum(beds))]
