@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import datetime as _dt
+import json
 import math
 import os
 import re
@@ -47,7 +48,7 @@ from analysis.claims import (
 from analysis.experiments import experiments_table
 from analysis.figures import FIGURE_FILES
 from analysis.figures.summary import extra_axes
-from analysis.files import BEDS, DONE, FIGURES, HISTORY, TABLES, atomic_write_text, read_status
+from analysis.files import BEDS, DONE, FIGURES, HISTORY, SWEEP, TABLES, atomic_write_text, read_status
 from analysis.tables import MIN_VALUES_FOR_INTERVAL, read_table
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -118,6 +119,9 @@ class Workspace:
     path: Path
     tables: dict[str, pd.DataFrame | None] = field(default_factory=dict)
     history: pd.DataFrame | None = None
+    ran_as: tuple[str, str] | None = None
+    """(name, description) of the sweep last run in the workspace (sweep.json), when it is not the
+    regime's own sweep file: a partial campaign (the disks' dry half) says so on the page."""
 
     @property
     def exists(self) -> bool:
@@ -146,7 +150,16 @@ def load_workspace(regime: Regime, path: Path) -> Workspace:
     if not path.is_dir():
         return Workspace(regime, path)
     tables = {name: read_table(path / TABLES, name) for name in TABLE_NAMES}
-    return Workspace(regime, path, tables, read_history(path))
+    return Workspace(regime, path, tables, read_history(path), ran_as(regime, path))
+
+
+def ran_as(regime: Regime, path: Path) -> tuple[str, str] | None:
+    try:
+        sweep = json.loads((path / SWEEP).read_text())
+    except (OSError, ValueError):
+        return None
+    name = str(sweep.get("name", ""))
+    return None if name in ("", Path(regime.sweep).stem) else (name, str(sweep.get("description", "")))
 
 
 # --------------------------------------------------------------------------- formatting
@@ -253,7 +266,10 @@ def recorded_note(ws: Workspace) -> str:
         return "not run yet"
     bond = recorded_mean(runs, "bond_number", wet_only=True)
     modulus = recorded_mean(runs, "derived.youngs_modulus_pa")
-    return f"recorded in its runs: Bond number {sig(bond)} of the wet impacts, simulated E {sig(modulus)} Pa"
+    note = f"recorded in its runs: Bond number {sig(bond)} of the wet impacts, simulated E {sig(modulus)} Pa"
+    if ws.ran_as is not None:
+        note += f"; last run as sweep `{ws.ran_as[0]}`: {ws.ran_as[1]}"
+    return note
 
 
 def title_section(workspaces: dict[str, Workspace], generated: str) -> list[str]:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -244,3 +245,14 @@ def test_whole_page_from_three_workspaces(tmp_path):
     assert "as tabulated in public splash-model code" in text  # the experiments' label column
     total = sum(p.stat().st_size for p in (out.parent / "figures" / "reproduction").glob("*.png"))
     assert total < rep.MAX_TOTAL_BYTES
+
+
+def test_a_workspace_last_run_as_another_sweep_says_so(tmp_path):
+    """The disks workspace holds the dry half (sweeps/dun2022_disks_dry.yaml): the page must say it."""
+    root = tmp_path / "disks"
+    root.mkdir()
+    (root / "sweep.json").write_text(json.dumps({"name": "dun2022_disks_dry", "description": "the dry half"}))
+    ws = rep.load_workspace(rep.DISKS, root)
+    assert ws.ran_as == ("dun2022_disks_dry", "the dry half")
+    (root / "sweep.json").write_text(json.dumps({"name": "dun2022_disks", "description": "all"}))
+    assert rep.load_workspace(rep.DISKS, root).ran_as is None
