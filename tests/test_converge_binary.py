@@ -1,0 +1,45 @@
+"""`campaign converge` on the real binary, end to end on the smoke scene: two time-step rungs on the same
+bed and impact points give the convergence tables, the Markdown table and the figure, paired by impact."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pandas as pd
+import pytest
+import yaml
+
+from .conftest import ROOT, SWEEPS
+
+pytestmark = pytest.mark.liggghts
+
+
+def test_a_two_rung_ladder_runs_pairs_and_draws(tmp_path):
+    sweep = yaml.safe_load((SWEEPS / "smoke.yaml").read_text())
+    sweep["name"] = "smoke_ladder"
+    sweep["impact"].update(incident_velocity_m_s=[2.0], repeats=3)
+    sweep["liquid"] = {"moisture": [0]}
+    sweep["convergence"] = {"faithful": "fine", "rungs": [
+        {"name": "fine", "settings": {"numerics.timestep_fraction": 0.1}},
+        {"name": "coarse", "settings": {"numerics.timestep_fraction": 0.2}}]}
+    path = tmp_path / "ladder.yaml"
+    path.write_text(yaml.safe_dump(sweep))
+    ws = tmp_path / "ws"
+    run = subprocess.run([sys.executable, "-m", "campaign.cli", "converge", str(path), "--workspace", str(ws),
+                          "-j", "2"], cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stderr
+    table = pd.read_csv(ws / "tables" / "convergence.csv")
+    row = table[(table.rung == "coarse") & (table.observable == "e_r") & (table.group == "all")].iloc[0]
+    assert row.reference == "fine" and row.n_pairs == 3
+    assert row.diff_ci95_low <= row.diff_mean <= row.diff_ci95_high
+    assert row.cpu_s_per_impact > 0 and row.reference_cpu_s_per_impact > 0 and row.bed_cpu_s > 0  # costs recorded
+    own = table[(table.rung == "fine") & (table.observable == "e_r") & (table.group == "all")].iloc[0]
+    assert own.diff_mean == 0
+    assert (ws / "figures" / "convergence.png").stat().st_size > 10_000
+    assert "| coarse |" in (ws / "tables" / "convergence.md").read_text()
+    # a second call with --no-run rebuilds the same table without running anything
+    again = subprocess.run([sys.executable, "-m", "campaign.cli", "converge", str(path), "--workspace", str(ws),
+                            "--no-run"], cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert again.returncode == 0, again.stderr
+    pd.testing.assert_frame_equal(pd.read_csv(ws / "tables" / "convergence.csv"), table)
