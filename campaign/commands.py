@@ -132,8 +132,12 @@ def _append_history(ws: Workspace, row: dict) -> None:
     a number remembered from a terminal (docs/reproduction.md quotes it)."""
     path = ws.root / HISTORY
     try:
-        if path.exists():
-            old = pd.read_csv(path)
+        try:
+            old = pd.read_csv(path) if path.exists() else None
+        except ValueError:  # empty or damaged: kept beside as history.csv.damaged, a new file started
+            path.replace(path.with_name(HISTORY + ".damaged"))
+            old = None
+        if old is not None:
             if set(row) - set(old.columns):  # a newer column: rewrite the file with it, old rows left empty
                 atomic_write_text(path, pd.concat([old, pd.DataFrame([row])], ignore_index=True).to_csv(index=False))
                 return

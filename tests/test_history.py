@@ -30,3 +30,11 @@ def test_an_older_history_gains_the_ended_column_without_shifting_its_rows(tmp_p
     frame = pd.read_csv(tmp_path / HISTORY)
     assert list(frame.wall_s) == [10.0, 20.0] and frame.impacts_done.iloc[0] == 3
     assert pd.isna(frame.ended.iloc[0]) and frame.ended.iloc[1] == "interrupted"
+
+
+def test_an_empty_history_is_kept_aside_and_a_new_one_started(tmp_path):
+    (tmp_path / HISTORY).write_text("")
+    _append_history(Workspace(tmp_path), {"started_utc": "a", "wall_s": 5.0, "jobs": 1, "host": "h",
+                                          "ended": "finished"})
+    assert list(pd.read_csv(tmp_path / HISTORY).wall_s) == [5.0]
+    assert (tmp_path / (HISTORY + ".damaged")).exists()
