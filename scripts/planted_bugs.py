@@ -40,11 +40,10 @@ BUGS = [
 
 
 def first_failure(copy: Path) -> tuple[int, str]:
-    """pytest's exit code and the first failing test; tests/test_definitions.py, where each definition is
-    pinned on purpose, runs first."""
+    """pytest's exit code and the first failing test (in pytest's file order)."""
     shutil.rmtree(copy / ".hypothesis", ignore_errors=True)  # an example saved under one bug replays under the next
     run = subprocess.run([sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", "--hypothesis-seed=0",
-                          "-m", "not liggghts and not slurm", "tests/test_definitions.py", "tests"],
+                          "-m", "not liggghts and not slurm", "tests"],
                          cwd=copy, capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(copy)})
     failed = [ln.removeprefix("FAILED ") for ln in run.stdout.splitlines() if ln.startswith("FAILED")]
     return run.returncode, failed[0] if failed else ""
