@@ -61,7 +61,7 @@ def _stack(path: Path, dt_s: float, geometry: str = "monolayer") -> pd.DataFrame
     stacked = read_dump_stacked(path)
     if stacked.empty:
         raise ValueError(f"{path}: no snapshots")
-    frame = to_plane(stacked.drop(columns="timestep"), geometry).copy()
+    frame = to_plane(stacked.drop(columns="timestep"), geometry)  # drop made a new frame: no copy needed
     frame["time"] = stacked.timestep.to_numpy() * dt_s
     return frame
 

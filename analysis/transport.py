@@ -42,12 +42,12 @@ def linear_fit(x: np.ndarray, y: np.ndarray) -> dict[str, float]:
 
 def ejection_fit(runs: pd.DataFrame) -> dict[str, float]:
     """N_ej = a (V_in - V_th): slope a and threshold V_th = -intercept/slope with delta-method error."""
-    fit = linear_fit(runs.incident_velocity.to_numpy(), runs.n_ej.to_numpy())
+    v, n = runs.incident_velocity.to_numpy(float), runs.n_ej.to_numpy(float)
+    fit = linear_fit(v, n)
     a, b = fit["slope"], fit["intercept"]
     out = {"n_ej_slope_per_m_s": a, "n_ej_slope_se": fit["slope_se"], "n_fit_impacts": fit["n"]}
     # a slope whose rise over the sampled V_in range is rounding (a constant N_ej) has no threshold: -b/a
     # would be ~1e16 m/s
-    v, n = runs.incident_velocity.to_numpy(float), runs.n_ej.to_numpy(float)
     rise = abs(a) * float(np.ptp(v)) if math.isfinite(a) and v.size else 0.0
     if not math.isfinite(a) or rise <= 1e-9 * max(1.0, float(np.nanmax(np.abs(n))) if n.size else 1.0):
         out.update(threshold_velocity_m_s=math.nan, threshold_velocity_se_m_s=math.nan)
