@@ -15,6 +15,7 @@ from typing import Any
 _LOOP = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 _FROZEN = re.compile(r"^CAMPAIGN_FROZEN grains (\S+)")
 _FLIGHT = re.compile(r"^CAMPAIGN_FLIGHT start_step (\S+)")
+_TRIMMED = re.compile(r"^CAMPAIGN_TRIMMED bed_grains_kept (\S+)")
 
 
 @dataclass(frozen=True)
@@ -27,6 +28,8 @@ class RunCost:
     integrated_particle_steps: float
     frozen_grains: int
     start_step: int
+    bed_grains_kept: int | None = None
+    """Bed grains left in the impact when the frozen ones beyond the shell were deleted; None: all."""
 
     def as_record(self) -> dict[str, Any]:
         return asdict(self)
@@ -44,9 +47,12 @@ def run_cost(log_path: Path) -> RunCost | None:
     frozen = 0
     start = 0
     integrated = 0.0
+    kept = None
     for line in lines:
         if m := _FROZEN.match(line):
             frozen = int(float(m.group(1)))
+        elif m := _TRIMMED.match(line):
+            kept = int(float(m.group(1)))
         elif m := _FLIGHT.match(line):
             start = int(float(m.group(1)))
         elif m := _LOOP.match(line):
@@ -57,4 +63,4 @@ def run_cost(log_path: Path) -> RunCost | None:
             integrated += float(n) * max(atoms - frozen, 0)
     if steps == 0:
         return None
-    return RunCost(loop, steps, psteps, integrated, frozen, start)
+    return RunCost(loop, steps, psteps, integrated, frozen, start, kept)

@@ -28,6 +28,7 @@ BED_EXCLUDED_FIELDS = {
     ("numerics", "neighbor_skin_diameters"),  # beds use derive.BED_SKIN_DIAMETERS
     ("shortcuts", "frozen_depth_diameters"),
     ("shortcuts", "frozen_distance_diameters"),
+    ("shortcuts", "frozen_shell_diameters"),
     ("shortcuts", "flight"),
 }
 """Settings that select or use beds without changing one: impacts that differ only in these share beds."""

@@ -250,22 +250,47 @@ def dump_last_steps(output: dict[str, Any], steps: int) -> dict[str, list[int]]:
     return {name: [steps - steps % every, every] for name, every in plan.items() if every}
 
 
+def periodic_stretch(center_m: float, half_m: float, length_m: float) -> list[list[float]]:
+    """The x-intervals within half_m of center_m on a periodic bed of length_m: one, or two where the
+    stretch wraps; [] when it covers the whole bed."""
+    if 2 * half_m >= length_m:
+        return []
+    lo, hi = center_m - half_m, center_m + half_m
+    out = [[max(lo, 0.0), min(hi, length_m)]]
+    if lo < 0:
+        out.append([lo + length_m, length_m])
+    if hi > length_m:
+        out.append([0.0, hi - length_m])
+    return out
+
+
 def frozen_context(point: dict[str, Any], target_x_m: float, length_m: float) -> dict[str, Any]:
     """Which bed grains the impact deck freezes: deeper than a depth below the top grain, and farther
     than a distance from the impact point along x; the mobile stretch as one or two x-intervals, since x
-    is periodic."""
+    is periodic. With a frozen shell, the frozen grains beyond it are left out of the impact (`trim`)."""
     sc, dmean = point["shortcuts"], point["grains"]["diameter_mean_m"]
     depth, distance = sc["frozen_depth_diameters"], sc.get("frozen_distance_diameters")
-    near: list[list[float]] = []
-    if distance is not None and 2 * distance * dmean < length_m:
-        lo, hi = target_x_m - distance * dmean, target_x_m + distance * dmean
-        near = [[max(lo, 0.0), min(hi, length_m)]]
-        if lo < 0:
-            near.append([lo + length_m, length_m])
-        if hi > length_m:
-            near.append([0.0, hi - length_m])
+    near = [] if distance is None else periodic_stretch(target_x_m, distance * dmean, length_m)
+    freezes = depth is not None or bool(near)
     return {"frozen_depth_m": None if depth is None else depth * dmean, "mobile_x_m": near,
-            "freezes": depth is not None or bool(near)}
+            "freezes": freezes, "trim": trim_context(point, target_x_m, length_m) if freezes else None}
+
+
+def trim_context(point: dict[str, Any], target_x_m: float, length_m: float) -> dict[str, Any] | None:
+    """The frozen grains no mobile grain can touch, which the deck deletes (None: every frozen grain
+    stays): deeper than the shell below the frozen depth, or farther than the shell beyond the mobile
+    stretch and deeper than the shell below the top grain, so what lands beyond the stretch still lands
+    on the bed's frozen surface."""
+    sc, dmean = point["shortcuts"], point["grains"]["diameter_mean_m"]
+    shell = sc.get("frozen_shell_diameters")
+    if shell is None:
+        return None
+    depth, distance = sc["frozen_depth_diameters"], sc.get("frozen_distance_diameters")
+    kept_x = [] if distance is None else periodic_stretch(target_x_m, (distance + shell) * dmean, length_m)
+    deep = None if depth is None else (depth + shell) * dmean
+    if deep is None and not kept_x:
+        return None
+    return {"shell_m": shell * dmean, "deep_m": deep, "kept_x_m": kept_x}
 
 
 FLIGHT_CLEARANCE_DIAMETERS = 0.5

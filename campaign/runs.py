@@ -205,7 +205,9 @@ class ImpactRun:
         g, inc, geometry = self.point["grains"], ctx["incident"], self.point["shortcuts"]["geometry"]
         mass = physics.grain_mass_kg(inc["diameter_m"], inc["density_kg_m3"], geometry)
         budget = 0.5 * mass * inc["speed_m_s"] ** 2 + mass * physics.G_M_S2 * inc["height_m"]
-        return impact_problem(run_dir / DUMP_FULL, g["count"] + 1, ctx["derived"]["dump_last_steps"], budget,
+        cost = run_cost(run_dir / LOG)
+        kept = cost.bed_grains_kept if cost is not None and cost.bed_grains_kept is not None else g["count"]
+        return impact_problem(run_dir / DUMP_FULL, kept + 1, ctx["derived"]["dump_last_steps"], budget,
                               g["diameter_mean_m"], geometry)
 
     def _analyse(self, run_dir: Path) -> dict[str, Any]:
@@ -280,6 +282,7 @@ def shortcuts_record(point: dict[str, Any], num: Any) -> dict[str, Any]:
     sc = point["shortcuts"]
     return {"geometry": sc["geometry"], "frozen_depth_diameters": sc.get("frozen_depth_diameters"),
             "frozen_distance_diameters": sc.get("frozen_distance_diameters"),
+            "frozen_shell_diameters": sc.get("frozen_shell_diameters"),
             "flight": sc.get("flight", "simulated"),
             "settle_youngs_modulus_pa": point["bed"].get("settle_youngs_modulus_pa"),
             "stiffness_policy": point["numerics"]["stiffness_policy"],

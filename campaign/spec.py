@@ -310,6 +310,13 @@ class Shortcuts(Section):
         description="bed grains whose centre is farther than this from the impact point along x "
         "(periodic) are frozen during the impact, in <d>; null: no freezing by distance",
     )
+    frozen_shell_diameters: axis(Num, gt=0) | None = Field(
+        None,
+        description="frozen grains farther than this (in <d>) from the mobile grains are left out of the "
+        "impact: deeper than the frozen depth plus this, or farther along x than the frozen distance plus "
+        "this and deeper than this below the highest bed grain (the frozen surface stays for landing "
+        "ejecta); frozen grains touch only mobile ones, so these touch nothing; null: all stay",
+    )
     flight: Literal["simulated", "closed_form"] = Field(
         "simulated",
         description="simulated: LIGGGHTS integrates the incident grain from its launch; closed_form: the "
