@@ -169,6 +169,7 @@ def bed_context(bed: BedRun, num: DerivedNumerics | None = None) -> dict[str, An
             **_cooling_loop(point, dt, min(SETTLE_CHUNK_S, cooling_time)),
             "drop_steps": steps_for(drop_time_s(point), dt),
             "relax_from_parent": relax,
+            "density_kg_m3": g["density_kg_m3"],
             "stiffness_stages": stages,
         },
     })

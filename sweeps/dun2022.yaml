@@ -76,4 +76,10 @@ shortcuts:
   # free flight from 10 <d> is computed exactly and LIGGGHTS starts half a grain above the bed.
   frozen_depth_diameters: 20
   frozen_distance_diameters: 25
+  # Frozen grains touch only mobile ones: those more than 5 <d> from every mobile grain touch nothing
+  # and are deleted from the impact (the frozen surface beyond the mobile stretch stays, for grains that
+  # land there). Measured on 18 paired impacts (sweeps/convergence_trim.yaml): 1.38x cheaper, e_r equal
+  # to 8 digits, N_ej and V_ej within 1-2%; the crater area, a late-time count, scatters (+65 +- 143%),
+  # as it does between any two runs whose sums differ in rounding.
+  frozen_shell_diameters: 5
   flight: closed_form

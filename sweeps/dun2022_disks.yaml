@@ -9,9 +9,9 @@ name: dun2022_disks
 description: the paper's 280-impact campaign as 2D disks of unit thickness at the paper's E = 70 GPa
 
 bed:
-  # settled directly at the paper's E (no soft settle): relaxing a bed settled at 1e9 Pa in x10
-  # stages to 70 GPa lost atoms (LIGGGHTS "Lost atoms") in the first stage on 4 of 5 seeds (2026-12-16),
-  # and a disk bed at 70 GPa has a time step no shorter than the monolayer's soft beds
+  # settled directly at the paper's E (no soft settle): a disk bed at 70 GPa has a time step no shorter
+  # than the monolayer's soft beds. (Relaxed beds once lost atoms and wet ones never settled: in 2D,
+  # write_data/read_data multiplied every disk's mass by 3/(4r); templates/bed.in.j2 now resets it.)
   settle_youngs_modulus_pa: null
 
 numerics:
