@@ -8,7 +8,7 @@
 # as such). The errors of the defaults come from sweeps/convergence.yaml and convergence_quick.yaml.
 extends: convergence.yaml
 name: convergence_faithful
-description: the faithful rung (70 GPa, all active, t_c/10) against the dun2022 defaults, 2 paired dry impacts at 5 m/s
+description: the faithful rung (70 GPa, all active, t_c/10) against the dun2022 defaults (default) and them with every frozen grain kept (default_kept), 2 paired dry impacts at 5 m/s
 
 impact:
   incident_velocity_m_s: [5]
@@ -22,6 +22,14 @@ convergence:
   rungs:
     - {name: faithful, settings: {numerics.stiffness_policy: paper}}
     - {name: overlap05, settings: {numerics.max_overlap_fraction: 0.05}}
+    - name: default_kept
+      settings:
+        numerics.max_overlap_fraction: 0.1
+        numerics.timestep_fraction: 0.2
+        numerics.neighbor_skin_diameters: 1.0
+        shortcuts.frozen_depth_diameters: 20
+        shortcuts.frozen_distance_diameters: 25
+        shortcuts.flight: closed_form
     - name: default
       settings:
         numerics.max_overlap_fraction: 0.1
@@ -29,4 +37,5 @@ convergence:
         numerics.neighbor_skin_diameters: 1.0
         shortcuts.frozen_depth_diameters: 20
         shortcuts.frozen_distance_diameters: 25
+        shortcuts.frozen_shell_diameters: 5
         shortcuts.flight: closed_form
