@@ -193,20 +193,20 @@ class ImpactRun:
         result, status = launch(ws, run_dir, self.deck, attempt)
         if result.returncode != 0 or result.error is not None:
             status.update(state=FAILED, reason="liggghts_error", error=result.error)
-        elif (problem := self._problem(run_dir, ctx)) is not None:
+        elif (problem := self._problem(run_dir, ctx, status.get("cost") or {})) is not None:
             status.update(state=FAILED, reason=problem[0], error=problem[1])
         else:
             status.update(self._analyse(run_dir))
         finish(ws, run_dir, status)
         return status
 
-    def _problem(self, run_dir: Path, ctx: dict[str, Any]) -> tuple[str, str] | None:
-        """A finished impact that blew up (analysis/health.py), or None."""
+    def _problem(self, run_dir: Path, ctx: dict[str, Any], cost: dict[str, Any]) -> tuple[str, str] | None:
+        """A finished impact that blew up (analysis/health.py), or None; `cost` is the log's (RunCost),
+        whose kept count is the bed grains the run started with when the frozen shell deleted some."""
         g, inc, geometry = self.point["grains"], ctx["incident"], self.point["shortcuts"]["geometry"]
         mass = physics.grain_mass_kg(inc["diameter_m"], inc["density_kg_m3"], geometry)
         budget = 0.5 * mass * inc["speed_m_s"] ** 2 + mass * physics.G_M_S2 * inc["height_m"]
-        cost = run_cost(run_dir / LOG)
-        kept = cost.bed_grains_kept if cost is not None and cost.bed_grains_kept is not None else g["count"]
+        kept = cost.get("bed_grains_kept") or g["count"]
         return impact_problem(run_dir / DUMP_FULL, kept + 1, ctx["derived"]["dump_last_steps"], budget,
                               g["diameter_mean_m"], geometry)
 
