@@ -9,6 +9,7 @@ import warnings
 
 import numpy as np
 import pytest
+from scipy.integrate import quad
 
 from analysis import capillary as cap
 
@@ -212,3 +213,118 @@ def test_willett_closed_form_agrees_with_the_toroid_over_its_fitted_range(vstar,
         ratio = cap.willett_closed_form_force_N(R, R, x * sc, v, GAMMA, a) / cap.toroidal_force_N(
             R, R, x * sc, v, GAMMA, a)
         assert 0.97 < ratio < 1.12, (vstar, theta_deg, x)
+
+
+# ------------------------------------------------- tests written against the survivors of the second run
+
+# Willett et al. 2000 (Langmuir 16, 9396), appendix: f_k = sum_j (c_j0 + c_j1 theta + c_j2 theta^2) (ln V*)^j,
+# rows j = 0, 1, 2(, 3); transcribed independently of analysis/capillary.py (the same table is in YADE's
+# ViscoelasticCapillarPM.cpp, Willett_numeric_f).
+WILLETT_TABLE = {
+    "f1": [(-0.44507, 0.050832, -1.1466), (-0.1119, -0.000411, -0.1490), (-0.012101, -0.0036456, -0.01255),
+           (-0.0005, -0.0003505, -0.00029076)],
+    "f2": [(1.9222, -0.57473, -1.2918), (-0.0668, -0.1201, -0.22574), (-0.0013375, -0.0068988, -0.01137)],
+    "f3": [(1.268, -0.01396, -0.23566), (0.198, 0.092, -0.06418), (0.02232, 0.02238, -0.009853),
+           (0.0008585, 0.001318, -0.00053)],
+    "f4": [(-0.010703, 0.073776, -0.34742), (0.03345, 0.04543, -0.09056), (0.0018574, 0.004456, -0.006257)],
+}
+
+
+def _willett_expected(r, s, v, gamma, theta):
+    lnv = math.log(v / r**3)
+    f = {k: sum((c0 + c1 * theta + c2 * theta**2) * lnv**j for j, (c0, c1, c2) in enumerate(rows))
+         for k, rows in WILLETT_TABLE.items()}
+    if s == 0.0:
+        return 2 * math.pi * r * gamma * math.exp(f["f1"])
+    ln_sp = math.log(0.5 * s * math.sqrt(r / v))
+    return 2 * math.pi * r * gamma * math.exp(f["f1"] - f["f2"] * math.exp(f["f3"] * ln_sp + f["f4"] * ln_sp**2))
+
+
+@pytest.mark.parametrize("vstar", [1e-3, 0.05])
+@pytest.mark.parametrize("theta", [0.2, 0.7])
+def test_willett_closed_form_is_the_published_table(vstar, theta):
+    v = vstar * R**3
+    sc = cap.rupture_distance_m(v, theta)
+    for x in (0.0, 0.3, 0.8):
+        got = cap.willett_closed_form_force_N(R, R, x * sc, v, GAMMA, theta)
+        assert got == pytest.approx(_willett_expected(R, x * sc, v, GAMMA, theta), rel=1e-12, abs=0.0), x
+
+
+@pytest.mark.parametrize("theta", [0.0, 1.2])
+def test_willett_closed_form_at_contact_for_a_tiny_bridge(theta):
+    """At S = 0 the inner exponential vanishes for every V* and theta: F = 2 pi R gamma exp(f1), computed
+    without a 0 * inf or inf - inf (here f3 and f4 make ln S+ -> -inf meet both signs)."""
+    v = 1e-9 * R**3
+    assert quiet(cap.willett_closed_form_force_N, R, R, 0.0, v, GAMMA, theta) == pytest.approx(
+        _willett_expected(R, 0.0, v, GAMMA, theta), rel=1e-12, abs=0.0)
+
+
+def test_the_toroidal_solver_runs_without_warnings():
+    b = quiet(cap.solve_toroidal_bridge, R, 0.8 * R, 0.1 * R, V, GAMMA, ALPHA)
+    assert b.force_N > 0.0 and b.phi2 > b.phi1  # the smaller sphere is wetted further round
+
+
+def test_radii_equal_but_for_rounding_give_the_equal_radius_bridge():
+    """R and R (1 + 4e-15) (a unit conversion's rounding): the filling angles' root is flat there and takes
+    over 100 solver iterations, but the bridge is the equal-radius one."""
+    r, alpha = 1.25e-4, 0.01
+    r2 = r * (1 + 4e-15)
+    v = 0.999 * cap.toroidal_max_volume_m3(r, r2, 0.0, alpha)
+    near = cap.solve_toroidal_bridge(r, r2, 0.0, v, GAMMA, alpha)
+    equal = cap.solve_toroidal_bridge(r, r, 0.0, v, GAMMA, alpha)
+    assert near.force_N == pytest.approx(equal.force_N, rel=1e-8, abs=0.0)
+    assert near.phi1 == pytest.approx(equal.phi1, rel=1e-8) and near.phi2 == pytest.approx(equal.phi2, rel=1e-8)
+
+
+def test_a_bridge_outlives_lians_rupture_distance_until_its_neck_pinches():
+    """The toroid exists beyond S_c (the neck pinches at about 2.3-4.6 S_c, see solve_toroidal_bridge): at
+    2 S_c it has a positive neck and a force below the one at S_c."""
+    sc = cap.rupture_distance_m(V)
+    at_sc = cap.solve_toroidal_bridge(R, R, sc, V, GAMMA)
+    beyond = cap.solve_toroidal_bridge(R, R, 2 * sc, V, GAMMA)
+    assert beyond.rho2 > 0.0 and 0.0 < beyond.force_N < at_sc.force_N
+    with pytest.raises(ValueError, match="neck would pinch off"):
+        cap.solve_toroidal_bridge(R, R, 6 * sc, V, GAMMA)
+
+
+def test_the_smallest_bridge_at_a_gap_has_a_pinched_neck_and_no_force():
+    """Bisect the volume below which the bridge at S = 1e-5 m would pinch off: the smallest one that is
+    solved has a neck of radius 0, no force and an infinite curvature H."""
+    r, s = 1.25e-4, 1e-5
+
+    def solvable(v):
+        try:
+            cap.solve_toroidal_bridge(r, r, s, v, GAMMA)
+        except ValueError as exc:
+            assert "neck would pinch off" in str(exc)
+            return False
+        return True
+
+    lo, hi = 1e-30, 1e-12
+    assert not solvable(lo) and solvable(hi)
+    while np.nextafter(lo, hi) < hi:
+        mid = math.sqrt(lo * hi) if hi > 2 * lo else 0.5 * (lo + hi)
+        mid = mid if lo < mid < hi else float(np.nextafter(lo, hi))
+        lo, hi = (lo, mid) if solvable(mid) else (mid, hi)
+    b = cap.solve_toroidal_bridge(r, r, s, hi, GAMMA)
+    assert b.rho2 == 0.0 and b.force_N == 0.0 and b.H == math.inf
+
+
+def _meniscus_volume(b):
+    """pi r(z)^2 integrated between the contact planes, less the spherical caps inside that slab."""
+    slab = quad(lambda z: math.pi * b.profile_radius_m(z) ** 2, b.z_contact1_m, b.z_contact2_m,
+                epsabs=0.0, epsrel=1e-13, limit=200)[0]
+    caps = 0.0
+    for radius, phi in ((b.r1, b.phi1), (b.r2, b.phi2)):
+        h = radius * (1.0 - math.cos(phi))
+        caps += math.pi * h * h * (3.0 * radius - h) / 3.0
+    return slab - caps
+
+
+def test_a_small_solved_bridge_holds_the_volume_asked_for():
+    """The solve finds the filling angle whose bridge holds V: for a small unequal bridge (V* = 1e-9, size
+    ratio 0.6) the meniscus integrated numerically holds V to 1e-11."""
+    r, alpha = 1.25e-4, 0.3
+    v = 1e-9 * r**3
+    b = cap.solve_toroidal_bridge(r, 0.6 * r, 0.3 * cap.rupture_distance_m(v, alpha), v, GAMMA, alpha)
+    assert _meniscus_volume(b) == pytest.approx(v, rel=1e-11, abs=0.0)

@@ -127,3 +127,20 @@ def test_bond_number_cohesion_scales_the_surface_tension(model, geometry):
 def test_zero_contact_angle_is_entered_as_zero():
     b = capillary_block(_point(angle=0.0))
     assert b.contact_angle_input_deg == 0.0 and b.contact_angle_deg == 0.0
+
+
+# ------------------------------------------------- tests written against the survivors of the second run
+
+
+@pytest.mark.parametrize("model", ["washino", "easo"])
+@pytest.mark.parametrize("volume", ["paper", "moisture"])
+def test_the_reach_of_equal_grains_is_their_own_rupture_distance(model, volume):
+    """With one grain size (std 0) every pair is the mean pair: the reach is 1 + 1.05 S_c / (2R), S_c of
+    the bridge the mapping means for two grains of radius R."""
+    point = _point(model, volume)
+    point["grains"]["diameter_std_m"] = 0.0
+    b = capillary_block(point)
+    alpha = math.radians(20.0)
+    s_c = cap.rupture_distance_m(_intended(volume, R_MEAN, R_MEAN), alpha)
+    assert b.rupture_distance_max_ratio == pytest.approx(s_c / (2 * R_MEAN), rel=1e-9)
+    assert b.max_separation_ratio == pytest.approx(1.0 + REACH_MARGIN * s_c / (2 * R_MEAN), rel=1e-9)

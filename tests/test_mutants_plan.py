@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import copy
+import time
 
+from campaign.identity import point_id
 from campaign.plan import make_plan, settle_point
 from campaign.spec import parse_sweep
 
@@ -82,3 +84,66 @@ def test_settle_point_is_dry_and_soft():
     assert base["numerics"] == {"stiffness_policy": "reduced", "reduced_youngs_modulus_pa": 5.0e6,
                                 "characteristic_velocity_m_s": 5.0}
     assert base["grains"] == point["grains"] and point["liquid"]["moisture"] == 0.03  # the point is not changed
+
+
+# ------------------------------------------------- tests written against the survivors of the second run
+
+
+def test_the_dry_parent_of_a_wet_bed_is_the_same_record_with_or_without_dry_impacts(sweep_dict):
+    """A bed id names one bed: the dry bed a wet bed is relaxed from has the same point (and no wet
+    preparation, which is not how a dry bed is made) whether a dry impact or a wet one registered it."""
+    both = _plan(sweep_dict)
+    only_wet = copy.deepcopy(sweep_dict)
+    only_wet["liquid"]["moisture"] = 0.03
+    wet_only = _plan(only_wet)
+    parent_both = next(b for b in both.beds if b.point["liquid"]["moisture"] > 0).parent
+    parent_wet_only = next(b for b in wet_only.beds if b.point["liquid"]["moisture"] > 0).parent
+    assert parent_both.id == parent_wet_only.id
+    assert parent_both.point == parent_wet_only.point
+    assert "wet_preparation" not in parent_wet_only.point["bed"]
+
+
+def test_repeat_r_uses_bed_r_mod_count(sweep_dict):
+    data = copy.deepcopy(sweep_dict)
+    data["bed"]["count"] = 2
+    data["impact"]["repeats"] = 3
+    plan = _plan(data)
+    assert sorted({b.index for b in plan.beds}) == [0, 1]
+    for impact in plan.impacts:
+        assert impact.bed.index == impact.repeat % 2
+
+
+def test_an_impact_names_its_case(sweep_dict):
+    """case_id is the hash of the case identity the impact's id is made from; repeats share it."""
+    data = copy.deepcopy(sweep_dict)
+    data["impact"]["repeats"] = 2
+    plan = _plan(data)
+    for impact in plan.impacts:
+        assert impact.case_id == point_id(impact.case_identity)
+        assert impact.identity() == {"case": impact.case_identity, "repeat": impact.repeat}
+        assert impact.case_identity["sweep_seed"] == data["seed"]
+    by_case = {}
+    for impact in plan.impacts:
+        by_case.setdefault(impact.case_id, []).append(impact.repeat)
+    assert len(by_case) == 4 and all(sorted(r) == [0, 1] for r in by_case.values())
+
+
+def test_an_extra_case_with_more_repeats_of_a_case_adds_only_the_new_repeats(sweep_dict):
+    """repeats do not change what an impact is: an extra case equal to the first case but with 3 repeats
+    adds that case's repeats 1 and 2 (its repeat 0 is the one the axes already made)."""
+    data = copy.deepcopy(sweep_dict)
+    data["extra_cases"] = [{"impact.repeats": 3}]
+    plan = _plan(data)
+    assert len(plan.impacts) == 4 + 2
+    first = plan.impacts[0]
+    same_case = sorted(i.repeat for i in plan.impacts if i.case_id == first.case_id)
+    assert same_case == [0, 1, 2]
+    assert len({i.id for i in plan.impacts}) == len(plan.impacts)
+
+
+def test_planning_time_is_the_time_make_plan_took(sweep_dict):
+    sweep = parse_sweep(sweep_dict)
+    before = time.monotonic()
+    plan = make_plan(sweep)
+    took = time.monotonic() - before
+    assert 0.0 <= plan.planning_s <= took

@@ -3,13 +3,27 @@ analysis-field builders, which settings a convergence rung may change, and error
 
 from __future__ import annotations
 
+import copy
+
 import pytest
 import yaml
 from pydantic import BaseModel, ValidationError
 
 from analysis.definitions import DEFINITIONS
 from campaign.errors import SpecError
-from campaign.spec import _definition, axis, expand_rungs, is_rung_setting, load_sweep, parse_sweep, quoted
+from campaign.plan import make_plan
+from campaign.spec import (
+    SECTIONS,
+    _definition,
+    _grouped,
+    axis,
+    expand_rungs,
+    is_rung_setting,
+    load_sweep,
+    matrix_size,
+    parse_sweep,
+    quoted,
+)
 
 
 def test_quoted_values_are_short():
@@ -72,3 +86,102 @@ def test_whole_file_errors_name_the_file(tmp_path, sweep_dict):
     with pytest.raises(SpecError) as err:
         load_sweep(big)
     assert err.value.messages[0].startswith(f"{big}: the sweep means 1,002,001 impacts")
+
+
+# ------------------------------------------------- tests written against the survivors of the second run
+
+
+def _refusal(data) -> list[str]:
+    with pytest.raises(SpecError) as err:
+        parse_sweep(data)
+    return err.value.messages
+
+
+def test_a_non_finite_value_is_quoted_back(sweep_dict):
+    data = copy.deepcopy(sweep_dict)
+    data["impact"]["incident_velocity_m_s"] = [2.0, float("inf")]
+    assert _refusal(data) == ["impact.incident_velocity_m_s.1: expected a finite number, got inf"]
+
+
+def test_an_unknown_key_deep_in_the_ladder_is_named(sweep_dict):
+    """convergence is optional (Convergence | None): an unknown key in one of its rungs is still an error
+    naming the key, not a crash while looking for the allowed names."""
+    data = copy.deepcopy(sweep_dict)
+    data["convergence"] = {"faithful": "a", "rungs": [{"name": "a", "colour": 1}, {"name": "b"}]}
+    messages = _refusal(data)
+    assert len(messages) == 1 and messages[0].startswith("convergence.rungs.0.colour: unknown setting")
+
+
+def test_the_largest_sweep_planned_is_a_million_impacts(sweep_dict):
+    """'the tool plans at most 1,000,000': exactly a million (4 cases x 250,000 repeats) is accepted."""
+    data = copy.deepcopy(sweep_dict)
+    data["impact"]["repeats"] = 250_000
+    assert matrix_size(parse_sweep(data)) == 1_000_000
+    data["impact"]["repeats"] = 250_001
+    assert _refusal(data)[0].endswith("the sweep means 1,000,004 impacts (the product of its axes times the "
+                                      "repeats); the tool plans at most 1,000,000: split it into several sweeps")
+
+
+def test_matrix_size_is_the_number_of_impacts_planned(sweep_dict):
+    data = copy.deepcopy(sweep_dict)
+    data["impact"]["repeats"] = 3
+    data["extra_cases"] = [{"impact.incident_velocity_m_s": 3.0}]
+    sweep = parse_sweep(data)
+    assert matrix_size(sweep) == (2 * 2 + 1) * 3 == len(make_plan(sweep).impacts)
+
+
+def test_at_most_three_messages_per_field_and_every_field_named(sweep_dict):
+    data = copy.deepcopy(sweep_dict)
+    data["impact"]["incident_velocity_m_s"] = [f"v{k}" for k in range(10)]  # ten different bad values
+    data["liquid"]["moisture"] = [-0.1, -0.2, -0.3]  # exactly three
+    data["grains"]["density_kg_m3"] = -1.0
+    messages = _refusal(data)
+    velocity = [m for m in messages if m.startswith("impact.incident_velocity_m_s.")]
+    assert velocity == [f"impact.incident_velocity_m_s.{k}: expected a number, got 'v{k}'" for k in range(3)]
+    assert "impact.incident_velocity_m_s: ... and 7 more values like these" in messages
+    assert [m for m in messages if m.startswith("liquid.moisture")] == [
+        f"liquid.moisture.{k}: Input should be greater than or equal to 0" for k in range(3)]
+    assert [m for m in messages if m.startswith("grains.")] == [
+        "grains.density_kg_m3.0: Input should be greater than or equal to 100"]
+    assert len(messages) == 3 + 1 + 3 + 1
+
+
+def test_a_repeated_message_is_given_once_and_the_rest_kept():
+    assert _grouped(["a: x", "a: x", "b: y", "a.1: z"]) == ["a: x", "b: y", "a.1: z"]
+
+
+def test_extra_cases_with_unknown_sections_are_refused_and_the_others_still_checked(sweep_dict):
+    data = copy.deepcopy(sweep_dict)
+    data["extra_cases"] = [{"colour.hue": 1}, {"liquid.moisture": -1.0}]
+    messages = _refusal(data)
+    assert messages[0].startswith("extra_cases.0.colour.hue: unknown setting; use section.field with a section of")
+    assert messages[1:] == ["extra_cases.1.liquid.moisture.0: Input should be greater than or equal to 0"]
+
+
+def test_each_extra_case_is_checked_on_its_own(sweep_dict):
+    """A setting of one extra case does not leak into the next one: the second case is the reduced policy
+    with the sweep's modulus, valid, although the first case cleared the modulus."""
+    data = copy.deepcopy(sweep_dict)
+    data["extra_cases"] = [{"numerics.stiffness_policy": "paper", "numerics.reduced_youngs_modulus_pa": None},
+                           {"numerics.stiffness_policy": "reduced"}]
+    sweep = parse_sweep(data)
+    assert sweep.extra_cases == [{"numerics.stiffness_policy": "paper", "numerics.reduced_youngs_modulus_pa": None},
+                                 {"numerics.stiffness_policy": "reduced"}]
+
+
+def test_a_rung_naming_an_unknown_section_is_refused(sweep_dict):
+    data = copy.deepcopy(sweep_dict)
+    data["convergence"] = {"faithful": "a", "rungs": [{"name": "a"}, {"name": "b", "settings": {"colour.hue": 1}}]}
+    assert _refusal(data) == ["convergence.rungs.1.settings.colour.hue: unknown setting; use section.field "
+                              "with a section of " + ", ".join(SECTIONS)]
+
+
+def test_every_rung_that_does_not_validate_is_reported(sweep_dict):
+    data = copy.deepcopy(sweep_dict)
+    data["convergence"] = {"faithful": "a", "rungs": [
+        {"name": "a", "settings": {"numerics.timestep_fraction": -1.0}},
+        {"name": "a", "settings": {"output.full_dump_interval_s": -1.0}}]}
+    messages = _refusal(data)
+    assert "convergence.rungs: the rung name 'a' is used twice" in messages
+    assert any(m.startswith("convergence.rungs.a.numerics.timestep_fraction") for m in messages)
+    assert any(m.startswith("convergence.rungs.a.output.full_dump_interval_s") for m in messages)

@@ -21,6 +21,7 @@ from analysis.splash import (
     SurfaceProfile,
     _stack,
     analyse_impact,
+    contact_network_stats,
     crater,
     ejecta_table,
     ejection_summary,
@@ -75,12 +76,16 @@ def _pairs(geometry):
     return _snapshot(1000, cols, rows, geometry, what="ENTRIES")
 
 
-def make_run(root: Path, geometry: str = "monolayer", *, at_rest: bool = False, pairs: bool = True) -> Path:
+def make_run(root: Path, geometry: str = "monolayer", *, at_rest: bool = False, pairs: bool = True,
+             bump: bool = False) -> Path:
     """40 bed grains at rest on a floor; at t_end grain 20 flies off, grain 21 sank two diameters, and the
-    incident grain sits low in the bed at x = 30.5 <d>; at t = 0 the incident grain is above grain 20."""
-    run = root / f"run_{geometry}_{at_rest}"
+    incident grain sits low in the bed at x = 30.5 <d>; at t = 0 the incident grain is above grain 20.
+    With `bump`, grain 5 (15 <d> from grain 20) stands 3 <d> above the others throughout."""
+    run = root / f"run_{geometry}_{at_rest}_{bump}"
     run.mkdir()
     bed = [[i + 1, 1, D / 2, M, (i + 0.5) * D, 0.0, TOP - D / 2, 0.0, 0.0, 0.0, 0.0] for i in range(N)]
+    if bump:
+        bed[4][6] += 3 * D
     inc0 = [INC, 1, D / 2, M_IN, 19.5 * D, 0.0, TOP + 10 * D, 4.9, 0.0, -1.0, 0.0]
     end = [r[:] for r in bed]
     v20 = (0.0, 0.0, 0.0) if at_rest else END_V20
@@ -426,3 +431,63 @@ def test_surface_after_keeps_the_bins_and_leaves_out_the_airborne():
 def test_kinetic_energy_counts_every_component():
     f = pd.DataFrame({"mass": [2.0], "vx": [0.5], "vy": [3.0], "vz": [0.25]})
     assert kinetic_energy_j(f) == pytest.approx(0.5 * 2.0 * (0.25 + 9.0 + 0.0625))
+
+
+# ------------------------------------------------- tests written against the survivors of the second run
+
+RAISED = SurfaceProfile(x_m=(np.arange(8) + 0.5) * 0.125, z_m=np.full(8, 0.5), length_m=1.0, window_m=0.5)
+
+
+def test_back_in_the_bed_at_t_end_is_measured_over_the_surface():
+    """Over a surface at z = 0.5 m: grain 1 left and lies at rest on the surface in the last snapshot (its
+    return was not sampled by the motion dump): it returned; grain 2 is still 0.2 m above it: it did not."""
+    rows = [[0.0, 1, 0.05, 0.1, 0.875, 0.0, 0.5], [0.0, 2, 0.05, 0.3, 0.875, 0.0, 0.5]]
+    final = pd.DataFrame({"id": [1, 2], "x": [0.1, 0.3], "z": [0.5, 0.7], "vx": [0.0, 0.1], "vy": [0.0, 0.0],
+                          "vz": [0.0, 0.1]})
+    table = ejecta_table(_motion(rows), RAISED, 99, H, LIFT, final=final).set_index("id")
+    assert table.returned.tolist() == [True, False]
+    assert table.return_time_s.isna().all()
+
+
+def test_pulled_back_counts_the_flight_from_the_moment_it_left():
+    """A grain leaving at t = 0.1 s with vz = 0.5 m/s (free flight 0.102 s) and back 0.02 s later was
+    pulled back; one back 0.1 s later (more than 0.8 of its flight) fell back by gravity."""
+    vz = 0.5
+    rows = [[0.1, 1, 0.05, 0.1, 0.375, 0.0, vz], [0.12, 1, 0.05, 0.1, 0.0625, 0.0, -0.5],
+            [0.1, 2, 0.05, 0.3, 0.375, 0.0, vz], [0.2, 2, 0.05, 0.3, 0.0625, 0.0, -0.5]]
+    table = ejecta_table(_motion(rows), FLAT, 99, H, LIFT).set_index("id")
+    assert 0.02 < PULL_BACK_FRACTION * 2 * vz / G_M_S2 < 0.1
+    assert table.returned.tolist() == [True, True]
+    assert table.pulled_back.tolist() == [True, False]
+
+
+def test_a_bump_far_away_does_not_raise_the_surface_under_the_ejecta(tmp_path):
+    """The local surface is the top grain within surface_window_diameters (2 <d>): grain 5 standing 3 <d>
+    high 15 <d> away leaves grain 20's heights, and so the splash, as they are."""
+    flat, bumped = analyse_impact(make_run(tmp_path)), analyse_impact(make_run(tmp_path, bump=True))
+    assert (bumped["n_ej"], bumped["n_left"]) == (flat["n_ej"], flat["n_left"]) == (1, 1)
+    assert bumped["ejecta"][0]["max_height_m"] == pytest.approx(2.5 * D)
+
+
+def test_the_speed_definition_chosen_is_v_ej(tmp_path):
+    run = make_run(tmp_path)
+    for definition, key in (("t_end", "v_ej_t_end"), ("all_left", "v_ej_all_left"), ("launch", "v_ej_launch")):
+        out = analyse_impact(run, {"ejection_speed_definition": definition})
+        assert out["analysis"]["ejection_speed_definition"] == definition and out["v_ej"] == out[key]
+    assert out["v_ej_t_end"] == pytest.approx(math.sqrt(sum(v * v for v in END_V20))) != out["v_ej_launch"]
+
+
+def test_a_bridge_across_the_periodic_boundary_is_in_tension(tmp_path):
+    """Grain 1 at x = 0.2 <d> and grain 40 at L - 0.3 <d> are 0.5 <d> apart across x = 0; the bridge pulls
+    grain 1 towards grain 40's image at -0.3 <d>: a tension contact, its midpoint at the impact point x = 0."""
+    run = tmp_path / "run"
+    run.mkdir()
+    z = TOP - D / 2
+    f = 2e-5
+    row = [0.2 * D, 0.0, z, L - 0.3 * D, 0.0, z, 1, 40, 1, -f, 0.0, 0.0, -f, 0.0, 0.0, 0.0, 0.0, 0.0, -0.5 * D]
+    cols = " ".join(f"c_pgl[{k + 1}]" for k in range(len(pair_gran_local_columns(PAIR_KEYWORDS))))
+    (run / "dump.pairs").write_text(_snapshot(1000, cols, [row], "monolayer", what="ENTRIES"))
+    out = contact_network_stats(run, L, 0.0, 4 * D, "monolayer")
+    assert (out["n_tension"], out["n_compression"]) == (1, 0)
+    assert out["tension_total_n"] == pytest.approx(f, rel=1e-9)
+    assert out["n_tension_chains_near_crater"] == 1 and out["tension_chain_max_grains"] == 2

@@ -206,3 +206,53 @@ def test_tables_written_and_read_back(tmp_path, runs):
     assert list(T.read_table(out, "runs").run_id) == ["r0", "r2", "r1", "r3"]  # from the CSV
     assert T.read_table(out, "nothing") is None
     assert T.write_tables(runs, tmp_path / "no_beds")["beds"].empty
+
+
+# ------------------------------------------------- tests written against the survivors of the second run
+
+
+def test_a_finished_run_after_an_unfinished_one_is_read(tmp_path):
+    dirs = [_run(tmp_path, "a", "dry", 1.0, 0.0, 0, 1, 0.5, state="running"),
+            _run(tmp_path, "b", "dry", 1.0, 0.0, 1, 2, 0.5),
+            _run(tmp_path, "c", "dry", 1.0, 0.0, 2, 3, 0.5, state="failed"),
+            _run(tmp_path, "d", "dry", 1.0, 0.0, 3, 4, 0.5)]
+    assert [sp["id"] for sp, _ in T.finished_runs(dirs)] == ["b", "d"]
+    assert list(T.runs_table(dirs).run_id) == ["b", "d"]
+
+
+def test_records_without_the_optional_blocks_add_no_empty_columns(tmp_path):
+    """A splash.json without analysis, ejecta or kinetic energy, and a statepoint without numerics or
+    shortcuts, give a row without such columns and no ejecta or energy rows (not a crash)."""
+    sp = {k: v for k, v in _statepoint("b", "dry", 1.0, 0.0, 0).items() if k not in ("numerics", "shortcuts")}
+    row = T.run_row(sp, {"n_ej": 1})
+    assert not {"analysis", "derived", "shortcut"} & set(row)
+    d = tmp_path / "b"
+    _write(d / "statepoint.json", sp)
+    _write(d / "splash.json", {"n_ej": 1, "ke_in_j": 1.0})
+    _write(d / "status.json", {"state": "done"})
+    assert T.ejecta_rows([d]).empty and T.energy_rows([d]).empty
+    assert list(T.runs_table([d]).run_id) == ["b"]
+
+
+def test_tables_are_written_again_into_the_same_folder(tmp_path, runs):
+    """`campaign report` rewrites the tables of a campaign it reported on before."""
+    out = tmp_path / "tables"
+    T.write_tables(runs, out)
+    again = T.write_tables(runs[:2], out)
+    assert len(again["runs"]) == 2 and len(T.read_table(out, "runs")) == 2
+
+
+def test_the_parquet_file_holds_the_table(tmp_path):
+    frame = pd.DataFrame({"run_id": ["0042", "a1"], "n_ej": [3, 4], "v_ej": [0.25, math.nan],
+                          "rebounded": [True, False]})
+    T.write_frame(frame, tmp_path, "t")
+    pd.testing.assert_frame_equal(pd.read_parquet(tmp_path / "t.parquet"), frame)
+
+
+def test_reading_a_table_prefers_parquet_which_keeps_the_types(tmp_path):
+    """Run ids are hex strings and may be all digits: from the Parquet file "0042" stays "0042" (the CSV
+    would read it back as the number 42)."""
+    frame = pd.DataFrame({"run_id": ["0042", "0043"], "n_ej": [3, 4]})
+    T.write_frame(frame, tmp_path, "t")
+    pd.testing.assert_frame_equal(T.read_table(tmp_path, "t"), frame)
+    assert pd.read_csv(tmp_path / "t.csv").run_id.tolist() == [42, 43]

@@ -167,3 +167,30 @@ def test_no_runs_writes_empty_tables(tmp_path):
     frame = write_splash_functions(pd.DataFrame(), pd.DataFrame(), tmp_path)
     assert frame.empty
     assert json.loads((tmp_path / "splash_functions.json").read_text())["fits"] == []
+
+
+# ------------------------------------------------- tests written against the survivors of the second run
+
+
+@pytest.mark.parametrize("n_ej", [3.0, 1.0e3, 1.0e7])
+def test_a_constant_splash_law_has_no_threshold_at_any_size(n_ej):
+    """The fitted slope of a constant N_ej is rounding that grows with N_ej (~1e-16 N_ej per m/s); it is no
+    threshold whatever the number of ejecta."""
+    runs = pd.DataFrame({"incident_velocity": [0.3, 0.7, 1.9, 2.2, 4.1], "n_ej": [n_ej] * 5})
+    fit = ejection_fit(runs)
+    assert abs(fit["n_ej_slope_per_m_s"]) < 1e-12 * n_ej
+    assert math.isnan(fit["threshold_velocity_m_s"]) and math.isnan(fit["threshold_velocity_se_m_s"])
+
+
+def test_a_constant_splash_law_over_a_narrow_speed_range_has_no_threshold():
+    """Three impacts within 2e-5 m/s with the same N_ej: the rounding slope is ~1e-11 per m/s, its rise over
+    the sampled range ~1e-16 ejecta: no threshold."""
+    runs = pd.DataFrame({"incident_velocity": [1.0, 1.0 + 1e-5, 1.0 + 2e-5], "n_ej": [3.0, 3.0, 3.0]})
+    assert math.isnan(ejection_fit(runs)["threshold_velocity_m_s"])
+
+
+def test_no_impacts_no_splash_law():
+    fit = ejection_fit(pd.DataFrame({"incident_velocity": [], "n_ej": []}))
+    assert fit["n_fit_impacts"] == 0
+    assert all(math.isnan(fit[k]) for k in ("n_ej_slope_per_m_s", "threshold_velocity_m_s",
+                                              "threshold_velocity_se_m_s"))
