@@ -178,8 +178,11 @@ def _liggghts_gone(ws: Path, within_s: float = 10.0) -> bool:
 
 def test_ctrl_c_stops_the_campaign_and_its_liggghts(tmp_path):
     sweep, ws = _slow_sweep(tmp_path), tmp_path / "ws"
+    # as a campaign in a terminal's foreground: SIGINT at its default, even when pytest itself was started
+    # in the background of a script (which leaves SIGINT ignored, and ignored dispositions are inherited)
     proc = subprocess.Popen([sys.executable, "-m", "campaign.cli", "run", str(sweep), "--workspace", str(ws),
-                             "-j", "2"], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                             "-j", "2"], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline:
         cases = [json.loads(p.read_text())["state"] for p in ws.glob("impacts/*/status.json")]
