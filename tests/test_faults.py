@@ -45,11 +45,17 @@ def slow_sweep(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="module")
-def reference(slow_sweep, tmp_path_factory) -> pd.DataFrame:
+def reference_ws(slow_sweep, tmp_path_factory) -> Path:
+    """The slow sweep run once, uninterrupted: the reference every fault is compared with. Tests only read it."""
     ws = tmp_path_factory.mktemp("ref") / "ws"
     result = campaign("run", str(slow_sweep), "--workspace", str(ws), "-j", "2")
     assert result.returncode == 0, result.stderr
-    return runs_of(ws)
+    return ws
+
+
+@pytest.fixture(scope="module")
+def reference(reference_ws) -> pd.DataFrame:
+    return runs_of(reference_ws)
 
 
 def runs_of(ws: Path) -> pd.DataFrame:
@@ -108,10 +114,11 @@ def test_a_second_campaign_on_the_same_workspace_is_refused(tmp_path, slow_sweep
 
 
 @pytest.fixture
-def finished(tmp_path, slow_sweep) -> Path:
+def finished(tmp_path, reference_ws) -> Path:
+    """A finished campaign of the slow sweep for one test to damage: a copy of the reference workspace
+    (relative links kept), so each test has its own without running the campaign again."""
     ws = tmp_path / "ws"
-    result = campaign("run", str(slow_sweep), "--workspace", str(ws), "-j", "2")
-    assert result.returncode == 0, result.stderr
+    shutil.copytree(reference_ws, ws, symlinks=True)
     return ws
 
 
