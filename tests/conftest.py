@@ -59,30 +59,16 @@ def pytest_collection_modifyitems(config, items):
 
 @pytest.fixture(scope="session")
 def smoke_campaign(tmp_path_factory):
-    """sweeps/smoke.yaml run once per test session through the CLI (2 V_in x dry/wet on one bed, the
-    wet bed wetted from the dry one): the workspace and the finished process. Tests only read it.
-
-    Under pytest-xdist (`make test` runs one worker per core) every worker is its own session: the
-    first to take the lock runs the campaign in the directory all workers share, the others wait and
-    read the same workspace, so the campaign runs once."""
-    import json
+    """sweeps/smoke.yaml run once per session through the CLI (2 V_in x dry/wet on one bed, the wet
+    bed wetted from the dry one): the workspace and the finished process. Tests only read it. Under
+    pytest-xdist every worker is its own session: the tests that use it are grouped on one worker
+    (pytest_collection_modifyitems, `--dist loadgroup` in `make test`), so it runs once."""
     import sys
 
-    from filelock import FileLock
-
-    shared = tmp_path_factory.getbasetemp().parent if os.environ.get("PYTEST_XDIST_WORKER") else \
-        tmp_path_factory.getbasetemp()
-    ws, record = shared / "smoke" / "ws", shared / "smoke" / "process.json"
-    with FileLock(str(shared / "smoke.lock")):
-        if not record.exists():
-            done = subprocess.run([sys.executable, "-m", "campaign.cli", "run", str(SWEEPS / "smoke.yaml"),
-                                   "--workspace", str(ws), "-j", "2"], cwd=ROOT, capture_output=True, text=True,
-                                  timeout=600)
-            record.parent.mkdir(parents=True, exist_ok=True)
-            record.write_text(json.dumps({"args": done.args, "returncode": done.returncode,
-                                          "stdout": done.stdout, "stderr": done.stderr}))
-        saved = json.loads(record.read_text())
-    done = subprocess.CompletedProcess(saved["args"], saved["returncode"], saved["stdout"], saved["stderr"])
+    ws = tmp_path_factory.mktemp("smoke") / "ws"
+    done = subprocess.run([sys.executable, "-m", "campaign.cli", "run", str(SWEEPS / "smoke.yaml"),
+                           "--workspace", str(ws), "-j", "2"], cwd=ROOT, capture_output=True, text=True,
+                          timeout=600)
     assert done.returncode == 0, done.stderr
     return ws, done
 
