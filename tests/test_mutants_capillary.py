@@ -129,6 +129,21 @@ def test_too_small_bridges_are_refused_with_the_right_reason():
         cap.solve_toroidal_bridge(R, R, 1.5 * R, 1e-15, GAMMA)
 
 
+def test_a_concave_limit_without_a_neck_is_refused_with_its_reason(monkeypatch):
+    """The guard for a concave limit whose neck is already closed fires only where the closed-form volume has
+    lost its precision (contact angles within 0.02 deg of 90 deg, gaps of ~1e4 radii), so the geometry is
+    replaced by one whose neck is negative at every angle: the user must still read why, and at which gap."""
+    real = cap._bridge_geometry
+
+    def closed_neck(phi, rs, rl, s, alpha):
+        phi_s, phi_l, rho1, _, volume = real(phi, rs, rl, s, alpha)
+        return phi_s, phi_l, rho1, -1e-9, volume
+
+    monkeypatch.setattr(cap, "_bridge_geometry", closed_neck)
+    with pytest.raises(ValueError, match=r"no toroidal bridge with a positive neck at S = 1e-06 m"):
+        cap.solve_toroidal_bridge(R, R, 1e-6, V, GAMMA)
+
+
 def test_the_largest_concave_bridge_is_the_limit_of_the_solver():
     for alpha in (0.0, ALPHA):
         vmax = cap.toroidal_max_volume_m3(R, 0.7 * R, 0.0, alpha)
