@@ -1,17 +1,19 @@
 # The faithful rung measured: the paper's E = 70 GPa (hard_particles yes), every grain active,
 # dt = t_c/10, the flight integrated by LIGGGHTS, against the dun2022 defaults on the same impacts of
-# one soft-settled bed (dry, V_in = 5 m/s), all rungs in one invocation so their costs are a ratio
-# taken at the same load. A faithful impact costs about half an hour of one core, so this runs
-# 2 impact points (about 40 minutes on 2 cores):
+# one soft-settled bed (dry, V_in = 1, 5 and 7 m/s at the same 2 impact points), all rungs in one
+# invocation so their costs are a ratio taken at the same load. A faithful impact costs about 20-30
+# minutes of one core, so this runs 2 impact points per speed (6 faithful impacts, about 2.5 h of CPU):
 #   campaign converge sweeps/convergence_faithful.yaml -j 2
-# Two pairs give the speed-up as a measured ratio; they cannot give an error interval (n = 2 is shown
-# as such). The errors of the defaults come from sweeps/convergence.yaml and convergence_quick.yaml.
+# The 6 pairs, pooled over V_in, give an interval; per speed (n = 2) only means. The errors of the
+# defaults at other points come from sweeps/convergence.yaml and convergence_quick.yaml. The wet
+# faithful rung (w = 0.03) is not here: it needs the bed relaxed and wetted at 70 GPa and about twice
+# a dry impact's cost.
 extends: convergence.yaml
 name: convergence_faithful
-description: the faithful rung (70 GPa, all active, t_c/10) against the dun2022 defaults (default) and them with every frozen grain kept (default_kept), 2 paired dry impacts at 5 m/s
+description: the faithful rung (70 GPa, all active, t_c/10) against the dun2022 defaults (default) and them with every frozen grain kept (default_kept), 2 paired dry impacts at each of 1, 5 and 7 m/s
 
 impact:
-  incident_velocity_m_s: [5]
+  incident_velocity_m_s: [1, 5, 7]
   repeats: 2
 
 liquid:
