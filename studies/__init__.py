@@ -1,2 +1,17 @@
 """Study scripts that use the library but are not part of it: the capillary pull-apart validation
-(`make validate`) and the reference decks of liggghts_inputs/ (`make inputs`)."""
+(`make validate`), the reference decks of liggghts_inputs/ (`make inputs`), the reproduction report,
+the bed check and the bed-sharing study."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+
+def emit(text: str, out: Path | None) -> int:
+    """A study's Markdown to the file the user named, else to stdout; the exit code of a study that ran."""
+    if out:
+        out.write_text(text)
+    else:
+        sys.stdout.write(text)
+    return 0

@@ -20,6 +20,7 @@ import pandas as pd
 
 from analysis.claims import mean_estimate
 from analysis.tables import read_table
+from studies import emit
 
 PACKING = {"packing.porosity": "porosity", "packing.coordination": "coordination",
            "packing.surface_roughness_diameters": "roughness (<d>)", "packing.depth_diameters": "depth (<d>)"}
@@ -96,11 +97,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=None)
     args = parser.parse_args(argv)
     text = report(args.cheap, args.direct)
-    if args.out:
-        args.out.write_text(text)
-    else:
-        sys.stdout.write(text)
-    return 0
+    return emit(text, args.out)
 
 
 if __name__ == "__main__":

@@ -20,13 +20,13 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 from pathlib import Path
 
 import pandas as pd
 from scipy.stats import f as f_distribution
 
 from analysis.tables import read_table
+from studies import emit
 
 OBSERVABLES = {"e_r": "e_r", "n_ej": "N_ej", "v_ej_launch": "V_ej launch (m/s)",
                "crater_area_m2": "crater area (m2)", "energy_ratio": "energy ratio"}
@@ -106,11 +106,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, help="write the Markdown here instead of stdout")
     args = parser.parse_args(argv)
     text = markdown(sharing_table(read_table(args.workspace / "tables", "runs")), args.workspace)
-    if args.out:
-        args.out.write_text(text)
-    else:
-        sys.stdout.write(text)
-    return 0
+    return emit(text, args.out)
 
 
 if __name__ == "__main__":
