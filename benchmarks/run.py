@@ -7,9 +7,10 @@
 2. The dun2022 scene at its default settings, on one bed: the bed's preparation (dry, then wetted to
    w = 0.03), one dry and one wet impact at 5 m/s, and the same dry impact with every grain active and
    the flight integrated, whose loop gives the binary's particle-steps per second.
-3. The faithful rung (70 GPa, every grain active, dt = t_c/10): its wall time per impact is read from
-   finished faithful impacts of a convergence workspace if there are any (`runs/convergence`),
-   otherwise projected from its particle-steps and the measured throughput.
+3. The faithful rung (70 GPa, every grain active, dt = t_c/10): its wall time per impact alone on a core
+   is the CPU time of finished faithful impacts in any workspace under runs/ if there are any
+   (`campaign converge sweeps/convergence_faithful.yaml`), otherwise projected from its particle-steps
+   and the measured throughput.
 4. The projected wall time of the whole dun2022 campaign with one run per core.
 
 Everything is printed and written as JSON to runs/bench/ (latest.json and a dated copy), so figures
@@ -137,23 +138,48 @@ def scene_costs(ws: Workspace) -> dict:
             "particle_steps_per_s": cost["particle_steps"] / cost["loop_time_s"]}
 
 
-def faithful_wall_s(throughput: float) -> tuple[float, str]:
-    """Measured mean wall time of finished faithful impacts in runs/convergence, else projected."""
-    ws = ROOT / "runs" / "convergence"
-    walls = []
-    for status_path in ws.glob("cases/*/status.json"):
+def is_faithful(point: dict) -> bool:
+    """The faithful rung of the dun2022 scene: the paper's E, every grain active, the flight integrated,
+    dt = t_c/10, all 5000 grains."""
+    shortcuts, numerics = point["shortcuts"], point["numerics"]
+    return (numerics["stiffness_policy"] == "paper" and numerics["timestep_fraction"] == 0.1
+            and shortcuts.get("frozen_depth_diameters") is None
+            and shortcuts.get("frozen_distance_diameters") is None
+            and shortcuts.get("flight") == "simulated" and point["grains"]["count"] == 5000)
+
+
+def measured_faithful(runs_root: Path) -> dict | None:
+    """The finished faithful impacts of any workspace under runs_root (convergence studies).
+
+    Their wall times depend on what shared the cores (a faithful impact takes 20-45 minutes, and the
+    studies run several at once); their CPU time is what one such impact costs a core of its own, which
+    is its wall time when it runs alone (the binary is single-threaded: 12.6 s of wall for 12.25 s of CPU
+    for a dun2022 impact alone, measured here). So the CPU time is the estimate of a lone run's wall."""
+    cpu, wall, where = [], [], set()
+    for status_path in sorted(runs_root.glob("*/impacts/*/status.json")):
         try:
             st = json.loads(status_path.read_text())
             sp = json.loads((status_path.parent / "statepoint.json").read_text())
         except (OSError, ValueError):
             continue
-        n = sp["point"]["numerics"]
-        if (st.get("state") == DONE and n["stiffness_policy"] == "paper"
-                and sp["point"]["shortcuts"].get("frozen_depth_diameters") is None
-                and sp["point"]["shortcuts"].get("frozen_distance_diameters") is None):
-            walls.append(st["wall_time_s"])
-    if walls:
-        return statistics.mean(walls), f"measured: mean of {len(walls)} faithful impacts in {ws}"
+        if st.get("state") == DONE and st.get("cpu_time_s") and "point" in sp and is_faithful(sp["point"]):
+            cpu.append(float(st["cpu_time_s"]))
+            wall.append(float(st["wall_time_s"]))
+            where.add(status_path.parent.parent.parent.name)
+    if not cpu:
+        return None
+    return {"impacts": len(cpu), "cpu_s_mean": statistics.mean(cpu), "wall_s_mean_shared": statistics.mean(wall),
+            "workspaces": sorted(where)}
+
+
+def faithful_wall_s(throughput: float, runs_root: Path = ROOT / "runs") -> tuple[float, str]:
+    """A faithful impact's wall time alone on a core: measured (CPU time of finished faithful impacts), else
+    projected from its particle-steps over the measured all-active throughput."""
+    found = measured_faithful(runs_root)
+    if found:
+        return found["cpu_s_mean"], (f"measured: mean CPU time of {found['impacts']} faithful impacts in "
+                                     f"{', '.join(found['workspaces'])} (their wall, cores shared: "
+                                     f"{found['wall_s_mean_shared']:.0f} s)")
     sweep = rung_sweep(load_sweep(SWEEP), FAITHFUL)
     point = _pick(make_plan(sweep), 5.0, 0.0).point
     num = derive_numerics(point)
@@ -184,7 +210,11 @@ def main(argv: list[str] | None = None) -> int:
     plan = make_plan(load_sweep(SWEEP))
     point = plan.impacts[0].point
     num = derive_numerics(point)
-    report: dict = {"machine_cores": os.cpu_count(), "date": datetime.now(UTC).isoformat(timespec="seconds")}
+    report: dict = {"machine_cores": os.cpu_count(), "date": datetime.now(UTC).isoformat(timespec="seconds"),
+                     "load_average_1min_at_start": os.getloadavg()[0]}
+    if report["load_average_1min_at_start"] > 0.5:
+        print(f"note: load average {report['load_average_1min_at_start']:.2f} at the start: other work shares "
+              "the cores, and the wall times below are longer than on an idle machine")
     print(f"1. restitution against the time step (dun2022 contact model, E_sim = {num.youngs_modulus_pa:.3g} Pa, "
           f"set e = {point['material']['restitution_coefficient']}, {PHASES} contact-onset phases)")
     print(f"{'dt / t_c':>9} {'pair':>17} {'e min':>7} {'e mean':>7} {'e max':>7} {'worst err %':>11} {'cost':>5}")
@@ -214,6 +244,7 @@ def main(argv: list[str] | None = None) -> int:
                 "projected_campaign_wall_s": projected_campaign_s(scene["plan"], beds, impacts, jobs),
                 "projected_campaign_jobs": jobs,
                 "scene_bench_wall_s": time.monotonic() - start,
+                "load_average_1min_at_end": os.getloadavg()[0],
             })
             print("\n2. the dun2022 scene at its defaults (one bed, V_in = 5 m/s, one run at a time)")
             print(f"   binary throughput: {report['particle_steps_per_s']:.3g} particle-steps/s "
