@@ -120,7 +120,7 @@ def scene_costs(ws: Workspace) -> dict:
             status = bed.execute(ws)
             if status["state"] != DONE:
                 raise RuntimeError(f"bed {bed.id} failed: {status.get('error')}")
-        beds[bed.id] = ws.status(ws.bed_dir(bed.id))
+        beds[bed_role(bed)] = ws.status(ws.bed_dir(bed.id))
     impacts = {}
     for name, run in (("dry", dry), ("wet", wet)):
         status = run.execute(ws)
@@ -187,19 +187,26 @@ def faithful_wall_s(throughput: float, runs_root: Path = ROOT / "runs") -> tuple
     return psteps / throughput, "projected: its particle-steps over the measured all-active throughput"
 
 
+def bed_role(bed) -> str:
+    """What a bed run does, which sets its cost: drop (a loose packing settled from scratch), relax (a
+    settled bed brought to another stiffness) or wet (a dry bed given its liquid)."""
+    if bed.point["liquid"]["moisture"] > 0:
+        return "wet"
+    return "relax" if bed.parent is not None else "drop"
+
+
 def projected_campaign_s(plan, beds: dict, impacts: dict, jobs: int) -> float:
-    """Every bed and impact of the dun2022 plan at the measured wall times, spread over `jobs` cores;
-    beds of a seed form a chain (dry, then each wet bed), which bounds the wall time from below."""
-    bed_walls = [b["wall_time_s"] for b in beds.values()]
-    dry_bed = bed_walls[0]
-    wet_bed = statistics.mean(bed_walls[1:]) if len(bed_walls) > 1 else dry_bed
-    n_dry_beds = sum(1 for b in plan.beds if b.point["liquid"]["moisture"] == 0)
-    n_wet_beds = len(plan.beds) - n_dry_beds
+    """Every bed and impact of the dun2022 plan at the measured wall times, spread over `jobs` cores.
+
+    `beds` holds the measured bed of each role (drop, relax, wet); every bed of the plan costs what the
+    measured one of its role did. The beds of one seed form a chain (drop, relax, then wet), whose total
+    bounds the wall time from below."""
+    wall = {role: status["wall_time_s"] for role, status in beds.items()}
     n_dry = sum(1 for r in plan.impacts if r.moisture == 0)
     n_wet = len(plan.impacts) - n_dry
-    work = n_dry_beds * dry_bed + n_wet_beds * wet_bed + n_dry * impacts["dry"]["wall_time_s"] \
+    work = sum(wall[bed_role(b)] for b in plan.beds) + n_dry * impacts["dry"]["wall_time_s"] \
         + n_wet * impacts["wet"]["wall_time_s"]
-    return max(work / jobs, dry_bed + wet_bed)
+    return max(work / jobs, sum(wall.values()))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -233,7 +240,8 @@ def main(argv: list[str] | None = None) -> int:
             report.update({
                 "particle_steps_per_s": scene["particle_steps_per_s"],
                 "bed_wall_s_default": sum(b["wall_time_s"] for b in beds.values()),
-                "bed_chain": [{"wall_time_s": b["wall_time_s"], "cpu_time_s": b.get("cpu_time_s")} for b in beds.values()],
+                "bed_chain": [{"role": role, "wall_time_s": b["wall_time_s"], "cpu_time_s": b.get("cpu_time_s")}
+                              for role, b in beds.items()],
                 "impact_wall_s_default": impacts["dry"]["wall_time_s"],
                 "impact_wall_s_default_wet": impacts["wet"]["wall_time_s"],
                 "impact_cpu_s_default": impacts["dry"].get("cpu_time_s"),
@@ -250,7 +258,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"   binary throughput: {report['particle_steps_per_s']:.3g} particle-steps/s "
                   "(every grain active)")
             print(f"   bed preparation: {report['bed_wall_s_default']:.1f} s wall ("
-                  + " + ".join(f"{b['wall_time_s']:.1f}" for b in report["bed_chain"]) + " s: dry, then w = 0.03)")
+                  + " + ".join(f"{b['wall_time_s']:.1f}" for b in report["bed_chain"]) + " s: " + ", ".join(beds) + " to w = 0.03)")
             print(f"   impact: {report['impact_wall_s_default']:.1f} s dry, {report['impact_wall_s_default_wet']:.1f} s "
                   f"wet; {report['impact_wall_s_all_active']:.1f} s dry with every grain active and the flight "
                   f"integrated; peak memory {report['impact_peak_memory_mb']:.0f} MB")

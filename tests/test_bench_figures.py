@@ -53,12 +53,23 @@ def test_without_a_measured_faithful_impact_its_cost_is_projected_from_the_throu
     assert 1e9 < slow * 1e6 < 1e10
 
 
+def test_each_bed_is_costed_by_what_it_does():
+    drop = SimpleNamespace(point={"liquid": {"moisture": 0.0}}, parent=None)
+    relax = SimpleNamespace(point={"liquid": {"moisture": 0.0}}, parent=drop)
+    wet = SimpleNamespace(point={"liquid": {"moisture": 0.01}}, parent=relax)
+    assert [bench.bed_role(b) for b in (drop, relax, wet)] == ["drop", "relax", "wet"]
+
+
 def test_projected_campaign_spreads_the_work_over_the_cores_and_is_bounded_by_a_bed_chain():
-    beds = [SimpleNamespace(point={"liquid": {"moisture": w}}) for w in (0, 0, 0.01, 0.01)]
-    impacts = [SimpleNamespace(moisture=w) for w in (0, 0, 0.01, 0.01, 0.01, 0.01)]
+    beds = []
+    for _ in range(2):  # two seeds: drop, relax, two wet beds each
+        drop = SimpleNamespace(point={"liquid": {"moisture": 0.0}}, parent=None)
+        relax = SimpleNamespace(point={"liquid": {"moisture": 0.0}}, parent=drop)
+        beds += [drop, relax] + [SimpleNamespace(point={"liquid": {"moisture": w}}, parent=relax) for w in (0.01, 0.03)]
+    impacts = [SimpleNamespace(moisture=w) for w in (0, 0, 0.01, 0.01, 0.03, 0.03)]
     plan = SimpleNamespace(beds=beds, impacts=impacts)
-    bed_walls = {"dry": {"wall_time_s": 100.0}, "wet": {"wall_time_s": 20.0}}
+    measured = {"drop": {"wall_time_s": 100.0}, "relax": {"wall_time_s": 50.0}, "wet": {"wall_time_s": 20.0}}
     costs = {"dry": {"wall_time_s": 10.0}, "wet": {"wall_time_s": 15.0}}
-    # work: 2 x 100 + 2 x 20 + 2 x 10 + 4 x 15 = 320 s
-    assert bench.projected_campaign_s(plan, bed_walls, costs, jobs=2) == pytest.approx(160.0)
-    assert bench.projected_campaign_s(plan, bed_walls, costs, jobs=8) == pytest.approx(120.0)  # dry + wet bed
+    # work: 2 x (100 + 50 + 2 x 20) + 2 x 10 + 4 x 15 = 380 + 80 = 460 s
+    assert bench.projected_campaign_s(plan, measured, costs, jobs=2) == pytest.approx(230.0)
+    assert bench.projected_campaign_s(plan, measured, costs, jobs=8) == pytest.approx(170.0)  # one chain
