@@ -209,6 +209,24 @@ def projected_campaign_s(plan, beds: dict, impacts: dict, jobs: int) -> float:
     return max(work / jobs, sum(wall.values()))
 
 
+def _cpu_times(stat_text: str) -> tuple[int, int]:
+    """(idle, total) jiffies of all cores from /proc/stat's first line (idle includes iowait)."""
+    fields = [int(x) for x in stat_text.splitlines()[0].split()[1:]]
+    return fields[3] + fields[4], sum(fields[:8])
+
+
+def busy_fraction(seconds: float = 1.0, stat: Path = Path("/proc/stat")) -> float | None:
+    """Share of all cores' time spent busy over the next `seconds`: whether other work shares the machine
+    now (a load average lags a job that just ended by minutes). None where /proc/stat is not there."""
+    try:
+        idle0, total0 = _cpu_times(stat.read_text())
+        time.sleep(seconds)
+        idle1, total1 = _cpu_times(stat.read_text())
+    except (OSError, ValueError, IndexError):
+        return None
+    return 1.0 - (idle1 - idle0) / (total1 - total0) if total1 > total0 else None
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--skip-scene", action="store_true", help="only the restitution table (seconds)")
@@ -218,10 +236,10 @@ def main(argv: list[str] | None = None) -> int:
     point = plan.impacts[0].point
     num = derive_numerics(point)
     report: dict = {"machine_cores": os.cpu_count(), "date": datetime.now(UTC).isoformat(timespec="seconds"),
-                     "load_average_1min_at_start": os.getloadavg()[0]}
-    if report["load_average_1min_at_start"] > 0.5:
-        print(f"note: load average {report['load_average_1min_at_start']:.2f} at the start: other work shares "
-              "the cores, and the wall times below are longer than on an idle machine")
+                     "busy_fraction_at_start": busy_fraction()}
+    if (report["busy_fraction_at_start"] or 0.0) > 0.2:
+        print(f"note: {100 * report['busy_fraction_at_start']:.0f}% of the cores were busy at the start: other work "
+              "shares them, and the wall times below are longer than on an idle machine")
     print(f"1. restitution against the time step (dun2022 contact model, E_sim = {num.youngs_modulus_pa:.3g} Pa, "
           f"set e = {point['material']['restitution_coefficient']}, {PHASES} contact-onset phases)")
     print(f"{'dt / t_c':>9} {'pair':>17} {'e min':>7} {'e mean':>7} {'e max':>7} {'worst err %':>11} {'cost':>5}")
@@ -252,7 +270,7 @@ def main(argv: list[str] | None = None) -> int:
                 "projected_campaign_wall_s": projected_campaign_s(scene["plan"], beds, impacts, jobs),
                 "projected_campaign_jobs": jobs,
                 "scene_bench_wall_s": time.monotonic() - start,
-                "load_average_1min_at_end": os.getloadavg()[0],
+                "busy_fraction_at_end": busy_fraction(),
             })
             print("\n2. the dun2022 scene at its defaults (one bed, V_in = 5 m/s, one run at a time)")
             print(f"   binary throughput: {report['particle_steps_per_s']:.3g} particle-steps/s "

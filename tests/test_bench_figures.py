@@ -73,3 +73,23 @@ def test_projected_campaign_spreads_the_work_over_the_cores_and_is_bounded_by_a_
     # work: 2 x (100 + 50 + 2 x 20) + 2 x 10 + 4 x 15 = 380 + 80 = 460 s
     assert bench.projected_campaign_s(plan, measured, costs, jobs=2) == pytest.approx(230.0)
     assert bench.projected_campaign_s(plan, measured, costs, jobs=8) == pytest.approx(170.0)  # one chain
+
+
+class _Stat:
+    """A /proc/stat that moves on between two reads: 100 jiffies pass, 25 of them idle."""
+
+    def __init__(self):
+        self.reads = ["cpu  100 0 50 800 50 0 0 0 0 0\ncpu0 ...\n", "cpu  150 0 70 820 55 0 0 5 0 0\ncpu0 ...\n"]
+
+    def read_text(self):
+        return self.reads.pop(0)
+
+
+def test_busy_fraction_is_the_non_idle_share_of_the_jiffies_between_two_reads():
+    assert bench._cpu_times("cpu  1 2 3 4 5 6 7 8 9 10\n") == (4 + 5, 36)
+    # 100 jiffies pass (50 user, 20 system, 20 idle, 5 iowait, 5 steal): 25 idle or waiting
+    assert bench.busy_fraction(0.0, _Stat()) == pytest.approx(0.75)
+
+
+def test_busy_fraction_is_unknown_without_proc_stat(tmp_path):
+    assert bench.busy_fraction(0.0, tmp_path / "no-such-file") is None
