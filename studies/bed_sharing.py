@@ -90,6 +90,7 @@ def sharing_table(runs: pd.DataFrame) -> pd.DataFrame:
 
 
 def markdown(table: pd.DataFrame, workspace: Path) -> str:
+    """The table as the README shows it, headed by the command that remakes it."""
     head = ["observable", "w", "s_point (points on one bed)", "s_bed (between beds)", "F", "p (no bed effect)",
             "beds, points", "SE on 1 bed / SE now"]
     lines = [f"Bed-to-bed spread of `{workspace}` (study: `python -m studies.bed_sharing --workspace {workspace}`)",

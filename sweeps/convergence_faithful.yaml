@@ -2,7 +2,7 @@
 # dt = t_c/10, the flight integrated by LIGGGHTS, against the dun2022 defaults on the same impacts of
 # one soft-settled bed (dry, V_in = 1, 5 and 7 m/s at the same 2 impact points), all rungs in one
 # invocation so their costs are a ratio taken at the same load. A faithful impact costs about 20-30
-# minutes of one core, so this runs 2 impact points per speed (6 faithful impacts, about 2.5 h of CPU):
+# minutes of one core, so this runs 2 impact points per speed (6 faithful impacts, about 2 h of CPU):
 #   campaign converge sweeps/convergence_faithful.yaml -j 2
 # The 6 pairs, pooled over V_in, give an interval; per speed (n = 2) only means. The errors of the
 # defaults at other points come from sweeps/convergence.yaml and convergence_quick.yaml. The wet
