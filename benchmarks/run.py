@@ -139,13 +139,11 @@ def scene_costs(ws: Workspace) -> dict:
 
 
 def is_faithful(point: dict) -> bool:
-    """The faithful rung of the dun2022 scene: the paper's E, every grain active, the flight integrated,
-    dt = t_c/10, all 5000 grains."""
-    shortcuts, numerics = point["shortcuts"], point["numerics"]
-    return (numerics["stiffness_policy"] == "paper" and numerics["timestep_fraction"] == 0.1
-            and shortcuts.get("frozen_depth_diameters") is None
-            and shortcuts.get("frozen_distance_diameters") is None
-            and shortcuts.get("flight") == "simulated" and point["grains"]["count"] == 5000)
+    """A run of the dun2022 scene (all 5000 grains) at every setting of FAITHFUL: the rung this bench
+    projects is the one it recognises among finished runs."""
+    return point["grains"]["count"] == 5000 and all(
+        point[section].get(field) == value
+        for key, value in FAITHFUL.items() for section, field in [key.split(".", 1)])
 
 
 def measured_faithful(runs_root: Path) -> dict | None:
