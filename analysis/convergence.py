@@ -46,17 +46,30 @@ def paired_difference(diff: np.ndarray) -> dict[str, float]:
             "diff_ci95_low": mean - half, "diff_ci95_high": mean + half}
 
 
-def _groups(frame: pd.DataFrame) -> Iterable[tuple[dict[str, float | str], pd.DataFrame]]:
-    yield {"group": "all", "incident_velocity": math.nan, "moisture": math.nan}, frame
-    for (v, w), sub in frame.groupby(["incident_velocity", "moisture"], sort=True):
-        yield {"group": f"V_in={v:g} w={w:g}", "incident_velocity": float(v), "moisture": float(w)}, sub
+PACKING_OBSERVABLES = ["packing.porosity", "packing.coordination", "packing.surface_roughness_diameters",
+                       "packing.depth_diameters"]
+"""What a cheaper bed preparation must not change (analysis/packing.py): porosity, coordination number,
+surface roughness and depth of the settled bed."""
+
+GROUP_LABELS = {"incident_velocity": "V_in", "moisture": "w"}
 
 
-def convergence_table(rows: pd.DataFrame, observables: list[str] | None = None) -> pd.DataFrame:
-    """One row per rung x reference x observable x group (all pairs, then each V_in and w).
+def _groups(frame: pd.DataFrame, by: list[str]) -> Iterable[tuple[dict[str, float | str], pd.DataFrame]]:
+    yield {"group": "all", **{k: math.nan for k in GROUP_LABELS}}, frame
+    for values, sub in frame.groupby(by, sort=True):
+        values = values if isinstance(values, tuple) else (values,)
+        label = " ".join(f"{GROUP_LABELS[k]}={v:g}" for k, v in zip(by, values))
+        yield {"group": label, **{k: math.nan for k in GROUP_LABELS},
+               **{k: float(v) for k, v in zip(by, values)}}, sub
 
-    `rows` needs: rung, reference, pair_key, incident_velocity, moisture, cpu_time_s, wall_time_s and
-    the observables. The reference rung's own rows compare it with itself (difference 0, speedup 1).
+
+def convergence_table(rows: pd.DataFrame, observables: list[str] | None = None,
+                      by: tuple[str, ...] = ("incident_velocity", "moisture")) -> pd.DataFrame:
+    """One row per rung x reference x observable x group (all pairs, then each V_in and w, or each
+    value of `by`: beds are paired per moisture only).
+
+    `rows` needs: rung, reference, pair_key, the `by` columns, cpu_time_s, wall_time_s and the
+    observables. The reference rung's own rows compare it with itself (difference 0, speedup 1).
     """
     observables = observables or CONVERGENCE_OBSERVABLES
     out = []
@@ -65,7 +78,7 @@ def convergence_table(rows: pd.DataFrame, observables: list[str] | None = None) 
         mine = own.drop_duplicates("pair_key").set_index("pair_key")
         common = mine.index.intersection(ref.index)
         paired = mine.loc[common].merge(ref.loc[common], left_index=True, right_index=True, suffixes=("", "_ref"))
-        for group, sub in _groups(paired) if len(paired) else []:
+        for group, sub in _groups(paired, list(by)) if len(paired) else []:
             cpu, cpu_ref = sub.cpu_time_s.sum(), sub.cpu_time_s_ref.sum()
             cost = {"impacts_paired": len(sub),
                     "cpu_s_per_impact": float(sub.cpu_time_s.mean()),

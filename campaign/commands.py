@@ -197,7 +197,8 @@ def cmd_converge(plan: Plan, root: Path, args: argparse.Namespace) -> int:
         _tables_after(merged, ws)
         result = write_convergence(study, ws)
     print(result["markdown"])
-    print(f"tables: {ws.tables_dir}/convergence.csv, .parquet, .md"
+    print("beds (packing and preparation cost, paired by seed and moisture):\n" + result["beds_markdown"])
+    print(f"tables: {ws.tables_dir}/convergence.csv, .parquet, .md, convergence_beds.*"
           + (f"; figure: {result['figure']}" if result["figure"] else ""))
     return EXIT_OK if outcome.ok else EXIT_RUN_FAILED
 

@@ -133,6 +133,41 @@ def bed_costs(study: Study, ws: Workspace) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def bed_rows(study: Study, ws: Workspace) -> pd.DataFrame:
+    """One row per (rung, bed its impacts use): the bed's packing and its whole preparation's cost,
+    paired across rungs by bed seed and moisture (a rung that prepares beds differently drops the same
+    loose packing)."""
+    rows = []
+    for rung in study.rungs:
+        for bed in {r.bed.id: r.bed for r in rung.plan.impacts}.values():
+            status = ws.status(ws.bed_dir(bed.id))
+            if status.get("state") != "done":
+                continue
+            cost = bed_chain_cost(ws, bed)
+            moisture = bed.point["liquid"]["moisture"]
+            rows.append({"rung": rung.name, "reference": study.reference_of(rung), "bed_id": bed.id,
+                         "pair_key": json.dumps({"seed": bed.seed, "moisture": moisture}),
+                         "moisture": moisture, "cpu_time_s": cost["bed_cpu_s"], "wall_time_s": cost["bed_wall_s"],
+                         **{f"packing.{k}": v for k, v in (status.get("packing") or {}).items()}})
+    return pd.DataFrame(rows)
+
+
+def write_bed_convergence(study: Study, ws: Workspace) -> str:
+    """tables/convergence_beds.{csv,parquet,md}: each rung's beds against its reference's, paired by
+    seed and moisture: packing measures and the preparation's CPU cost (a bed chain, not an impact)."""
+    from analysis.convergence import PACKING_OBSERVABLES, convergence_table, markdown_table
+    from analysis.tables import write_frame
+
+    rows = bed_rows(study, ws)
+    table = convergence_table(rows, PACKING_OBSERVABLES, by=("moisture",)) if not rows.empty else pd.DataFrame()
+    write_frame(table, ws.tables_dir, "convergence_beds")
+    labels = {r.name: settings_label(r.settings) for r in study.rungs}
+    md = (markdown_table(table, labels, [r.name for r in study.rungs]) if not table.empty else "(no beds yet)\n")
+    md = md.replace("CPU s/impact", "CPU s/bed chain")
+    (ws.tables_dir / "convergence_beds.md").write_text(md)
+    return md
+
+
 def write_convergence(study: Study, ws: Workspace) -> dict[str, Any]:
     """tables/convergence.{csv,parquet,md} and figures/convergence.png from the finished impacts."""
     from analysis.convergence import convergence_table, markdown_table
@@ -140,9 +175,11 @@ def write_convergence(study: Study, ws: Workspace) -> dict[str, Any]:
     from analysis.tables import runs_table, write_frame
 
     members = study.membership()
+    beds_md = write_bed_convergence(study, ws)
     runs = runs_table([ws.impact_dir(i) for i in members.run_id.unique()])
     if runs.empty:
-        return {"table": pd.DataFrame(), "markdown": "(no finished impacts)\n", "figure": None}
+        return {"table": pd.DataFrame(), "markdown": "(no finished impacts)\n", "figure": None,
+                "beds_markdown": beds_md}
     rows = members.merge(runs.drop(columns=["bed_id"]), on="run_id", how="inner")
     table = convergence_table(rows)
     if not table.empty:
@@ -154,4 +191,4 @@ def write_convergence(study: Study, ws: Workspace) -> dict[str, Any]:
     md = markdown_table(table, labels, order) if not table.empty else "(no pairs yet)\n"
     (ws.tables_dir / "convergence.md").write_text(md)
     figure = plot_convergence(table, ws.figures_dir / "convergence.png") if not table.empty else None
-    return {"table": table, "markdown": md, "figure": figure}
+    return {"table": table, "markdown": md, "figure": figure, "beds_markdown": beds_md}

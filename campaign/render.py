@@ -176,14 +176,11 @@ def bed_context(bed: BedRun, num: DerivedNumerics | None = None) -> dict[str, An
     return ctx
 
 
-DROP_TIME_FACTOR = 2.0
-"""The drop lasts this many free-fall times of the packing's top: the falling column's collisions
-delay its top rows, and grains still in flight when the cooling drag starts would sink at their
-terminal velocity g*tau (on a 5000-grain bed the top rows were still falling after one t_ff)."""
-
-
 def drop_time_s(point: dict[str, Any]) -> float:
-    return DROP_TIME_FACTOR * math.sqrt(2.0 * loose_packing_height_m(point) / physics.G_M_S2)
+    """The free drop's duration: bed.drop_time_factor free-fall times of the loose packing's top. The
+    falling column's collisions delay its top rows, so the drop must outlast one free fall of the top
+    from rest; grains still in flight when the cooling drag starts sink at their terminal velocity g*tau."""
+    return point["bed"]["drop_time_factor"] * math.sqrt(2.0 * loose_packing_height_m(point) / physics.G_M_S2)
 
 
 def target_x_m(run: ImpactRun) -> float:

@@ -87,7 +87,9 @@ class Grains(Section):
 
     count: axis(Whole, ge=2, le=1_000_000) = Field(
         description="number of bed grains (at most a million: one run's memory and a day of LIGGGHTS)")
-    diameter_mean_m: axis(Num, gt=0, le=0.1) = Field(description="mean diameter <d>, m")
+    diameter_mean_m: axis(Num, ge=1.0e-6, le=0.1) = Field(
+        description="mean diameter <d>, m (1 um to 10 cm: below a micrometre a grain is a powder ruled by "
+        "van der Waals forces, and its mass underflows the contact arithmetic)")
     diameter_std_m: axis(Num, ge=0) = Field(description="standard deviation of the diameter, m")
     truncation_sigma: axis(Num, gt=0, le=5) = Field(
         2.0, description="diameters are drawn within mean +- this many standard deviations"
@@ -128,6 +130,13 @@ class Bed(Section):
     )
     drop_height_diameters: axis(Num, ge=0) = Field(
         2.0, description="gap between the floor and the lowest grain at the start of the drop, in <d>"
+    )
+    drop_time_factor: axis(Num, ge=0.5, le=10) = Field(
+        2.0,
+        description="the free drop lasts this many free-fall times of the loose packing's top (s per s); "
+        "then the cooling drag takes over. The column has landed well before 1 (its kinetic energy is "
+        "below 1% of its peak at 0.6 on a 5000-grain bed); what is left moving then are surface grains "
+        "rolling, which the drag stops sooner than a longer drop would",
     )
     settle_youngs_modulus_pa: axis(Num, ge=5.0e6, le=1.0e12) | None = Field(
         None,
@@ -329,7 +338,7 @@ RUNG_PHYSICAL_AXES = ("impact.incident_velocity_m_s", "liquid.moisture", "impact
 """Physical settings a convergence rung may restrict (to run an expensive rung on fewer points)."""
 
 RUNG_BED_FIELDS = ("settle_youngs_modulus_pa", "settle_timestep_fraction", "relax_cooling_time_s",
-                   "cooling_time_s", "drop_height_diameters", "settle_velocity_m_s")
+                   "cooling_time_s", "drop_height_diameters", "drop_time_factor", "settle_velocity_m_s")
 """Bed-preparation settings a rung may change: how a bed is made, not what it is made of."""
 
 

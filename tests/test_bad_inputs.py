@@ -93,6 +93,7 @@ CASES: list[tuple[str, str | bytes, str]] = [
     ("a billion grains", mutate(**{"grains.count": 1_000_000_000}), "grains.count"),
     ("two grains", mutate(**{"grains.count": 2}), "grains.count: 2 grains do not cover the bed floor"),
     ("density 1e300", mutate(**{"grains.density_kg_m3": 1e300}), "grains.density_kg_m3"),
+    ("a grain of 1e-268 m", mutate(**{"grains.diameter_mean_m": 6e-268}), "grains.diameter_mean_m"),
     ("restitution above 1", mutate(**{"material.restitution_coefficient": 5}), "material.restitution_coefficient"),
     ("restitution zero", mutate(**{"material.restitution_coefficient": 0}), "material.restitution_coefficient"),
     ("Poisson 0.5", mutate(**{"material.poissons_ratio": 0.5}), "material.poissons_ratio"),

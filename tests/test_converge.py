@@ -178,3 +178,29 @@ def test_reference_replaces_the_faithful_rung_but_not_an_own_compare_to(tmp_path
     code = main(["converge", str(SWEEPS / "convergence.yaml"), "--workspace", str(tmp_path / "ws"),
                  "--no-run", "--reference", "overlap5"])
     assert code == 2 and "--reference overlap5 is not a rung" in capsys.readouterr().err
+
+
+def test_beds_pair_by_seed_and_moisture_and_compare_their_packing():
+    """A cheaper bed preparation is judged on its packing, bed seed by bed seed, per moisture."""
+    from analysis.convergence import PACKING_OBSERVABLES
+
+    rng = np.random.default_rng(11)
+    keys = [f"s{i}-w{w}" for w in (0.0, 0.03) for i in range(4)]
+    moisture = [w for w in (0.0, 0.03) for _ in range(4)]
+    porosity = rng.normal(0.17, 0.002, 8)
+    common = {"pair_key": keys, "moisture": moisture, "packing.coordination": 3.4,
+              "packing.surface_roughness_diameters": 0.55, "packing.depth_diameters": 49.0}
+    ref = pd.DataFrame({**common, "rung": "old", "reference": "old", "packing.porosity": porosity,
+                        "cpu_time_s": 250.0, "wall_time_s": 260.0})
+    cheap = pd.DataFrame({**common, "rung": "cheap", "reference": "old", "packing.porosity": porosity + 0.01,
+                          "cpu_time_s": 100.0, "wall_time_s": 110.0})
+    table = convergence_table(pd.concat([ref, cheap], ignore_index=True), PACKING_OBSERVABLES, by=("moisture",))
+    mine = table[table.rung == "cheap"]
+    pooled = mine[(mine.group == "all") & (mine.observable == "packing.porosity")].iloc[0]
+    assert pooled.n_pairs == 8 and pooled.diff_mean == pytest.approx(0.01)
+    assert pooled.speedup_cpu == pytest.approx(2.5) and not pooled.zero_in_ci
+    per_w = mine[(mine.group != "all") & (mine.observable == "packing.porosity")]
+    assert list(per_w.group) == ["w=0", "w=0.03"] and (per_w.n_pairs == 4).all()
+    assert per_w.incident_velocity.isna().all() and list(per_w.moisture) == [0.0, 0.03]
+    same = mine[(mine.group == "all") & (mine.observable == "packing.depth_diameters")].iloc[0]
+    assert same.diff_mean == 0 and same.within_tolerance

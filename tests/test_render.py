@@ -98,3 +98,26 @@ def test_contact_angle_is_corrected_for_the_debian_bug():
 
     theta_in = math.radians(block.contact_angle_input_deg)
     assert 0.5 * theta_in * theta_in == pytest.approx(math.radians(30.0))
+
+
+def test_the_drop_lasts_the_set_number_of_free_fall_times():
+    """bed.drop_time_factor free-fall times of the loose packing's top, in steps of the bed's dt."""
+    import copy
+    import math
+    import re
+
+    from campaign import physics
+    from campaign.bedgen import loose_packing_height_m
+    from campaign.derive import derive_numerics
+
+    soft = next(b for b in _plan().beds if b.parent is None)
+    steps = {}
+    for factor in (1.0, 2.0):
+        point = copy.deepcopy(soft.point)
+        point["bed"]["drop_time_factor"] = factor
+        bed = dataclasses.replace(soft, point=point)
+        deck = render("bed.in.j2", bed_context(bed))
+        steps[factor] = int(re.search(r"# 1\. free drop.*\nrun (\d+)", deck).group(1))
+        t_ff = math.sqrt(2 * loose_packing_height_m(point) / physics.G_M_S2)
+        assert steps[factor] * derive_numerics(point).timestep_s == pytest.approx(factor * t_ff, rel=1e-4)
+    assert abs(steps[2.0] - 2 * steps[1.0]) <= 1
