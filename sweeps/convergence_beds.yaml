@@ -1,7 +1,7 @@
 # Bed preparation measured: the dun2022 beds as they were made before (a free drop of 2 free-fall
-# times of the loose packing's top, every preparation stage at dt = t_c/10) against a drop of 1
-# free-fall time (drop1), a preparation at dt = t_c/5 (dt5) and both (cheap),
-# on the same 5 bed seeds (the same loose packings) and, for the impacts, the same impact points:
+# times of the loose packing's top, every preparation stage at dt = t_c/10) against the same
+# preparation at dt = t_c/5 (dt5), on the same 5 bed seeds (the same loose packings) and, for the
+# impacts, the same impact points:
 #   campaign converge sweeps/convergence_beds.yaml -j 2
 # tables/convergence_beds.md pairs the beds by seed and moisture: porosity, coordination number,
 # surface roughness and depth, and the preparation's CPU time. The drop is chaotic, so two rungs'
@@ -18,10 +18,13 @@ impact:
 liquid:
   moisture: [0, 0.03]
 
+# A shorter drop (bed.drop_time_factor 1) was tried here first and is not a cut: on bed seeds 0 and
+# 1 it cost 192 and 276 CPU s against 144 and 160 (same load, 2026-12-18), because a grain still in
+# the air when the cooling drag starts sinks at its terminal velocity (0.0195 m/s, constant for
+# 150 ms of cooling: 133 and 205 cooling chunks of 1 ms against 31 and 42); the packings were the
+# same (porosity 0.1732 / 0.1721 against 0.1731 / 0.1720, coordination 3.55 / 3.55 against 3.55 / 3.56).
 convergence:
   faithful: drop2_dt10
   rungs:
     - {name: drop2_dt10, settings: {bed.drop_time_factor: 2.0, bed.settle_timestep_fraction: 0.1}}
-    - {name: drop1, settings: {bed.drop_time_factor: 1.0, bed.settle_timestep_fraction: 0.1, impact.incident_velocity_m_s: [5]}}
-    - {name: dt5, settings: {bed.drop_time_factor: 2.0, bed.settle_timestep_fraction: 0.2, impact.incident_velocity_m_s: [5]}}
-    - {name: cheap, settings: {bed.drop_time_factor: 1.0, bed.settle_timestep_fraction: 0.2}}
+    - {name: dt5, settings: {bed.drop_time_factor: 2.0, bed.settle_timestep_fraction: 0.2}}
