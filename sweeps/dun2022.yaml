@@ -39,6 +39,12 @@ bed:
   # settled bed in x10 stiffness stages to the impact's E (and wet it from there). The packing it gives
   # against one settled at the impact's E: tables/beds.csv (porosity, coordination, roughness, depth).
   settle_youngs_modulus_pa: 5.0e6
+  # Cost cut (bed preparation): every preparation stage (drop, cooling, relaxation, wetting) at
+  # dt = t_c/5 instead of t_c/10. Measured on the same 5 bed seeds against t_c/10
+  # (sweeps/convergence_beds.yaml): the same packing (porosity, coordination, roughness and depth
+  # within 0.3% on average) at about half the CPU time of a bed chain. A shorter free drop was tried
+  # there and costs more (bed.drop_time_factor stays 2).
+  settle_timestep_fraction: 0.2
 
 impact:
   incident_velocity_m_s: [1, 2, 3, 4, 5, 6, 7]
