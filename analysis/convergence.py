@@ -106,10 +106,10 @@ def convergence_table(rows: pd.DataFrame, observables: list[str] | None = None,
     return pd.DataFrame(out)
 
 
-def markdown_table(table: pd.DataFrame, settings: dict[str, str], order: list[str]) -> str:
-    """The pooled ('all') rows as one Markdown row per rung: cost, speedup and every observable's
-    paired difference as % of the reference mean with its 95% half-width, and the pair count."""
-    pooled = table[table.group == "all"]
+def markdown_table(table: pd.DataFrame, settings: dict[str, str], order: list[str], group: str = "all") -> str:
+    """The pooled ('all') rows, or one group's, as one Markdown row per rung: cost, speedup and every
+    observable's paired difference as % of the reference mean with its 95% half-width, and the pair count."""
+    pooled = table[table.group == group]
     observables = list(dict.fromkeys(pooled.observable))
     head = ["rung", "vs", "settings", "CPU s/impact", "speedup"] + observables
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]

@@ -162,7 +162,11 @@ def write_bed_convergence(study: Study, ws: Workspace) -> str:
     table = convergence_table(rows, PACKING_OBSERVABLES, by=("moisture",)) if not rows.empty else pd.DataFrame()
     write_frame(table, ws.tables_dir, "convergence_beds")
     labels = {r.name: settings_label(r.settings) for r in study.rungs}
-    md = (markdown_table(table, labels, [r.name for r in study.rungs]) if not table.empty else "(no beds yet)\n")
+    order = [r.name for r in study.rungs]
+    # one table per moisture: a wet bed is wetted from the dry bed of its seed, so pooling the two
+    # would count one packing difference twice
+    groups = [g for g in dict.fromkeys(table.group) if g != "all"] if not table.empty else []
+    md = "".join(f"{g}:\n\n" + markdown_table(table, labels, order, group=g) + "\n" for g in groups) or "(no beds yet)\n"
     md = md.replace("CPU s/impact", "CPU s/bed chain")
     (ws.tables_dir / "convergence_beds.md").write_text(md)
     return md

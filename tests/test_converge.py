@@ -204,3 +204,10 @@ def test_beds_pair_by_seed_and_moisture_and_compare_their_packing():
     assert per_w.incident_velocity.isna().all() and list(per_w.moisture) == [0.0, 0.03]
     same = mine[(mine.group == "all") & (mine.observable == "packing.depth_diameters")].iloc[0]
     assert same.diff_mean == 0 and same.within_tolerance
+
+
+def test_a_group_of_the_table_renders_on_its_own():
+    rows, _ = _rows()
+    table = convergence_table(rows, observables=["e_r"])
+    md = markdown_table(table, {}, ["a", "b"], group="V_in=5 w=0")
+    assert "(n=3)" in md and "(n=6)" not in md and len(md.strip().splitlines()) == 4
