@@ -4,7 +4,10 @@ Input is one row per (rung, impact) with the impact's observables and cost, and 
 is equal for the impacts of different rungs that share a bed and an impact point. For each rung, its
 reference rung (the faithful one unless said) and each observable, the pairs where both impacts define
 the observable give the mean difference with a Student-t 95% interval; with fewer than three pairs the
-interval is not estimated (NaN), never a t-interval with one degree of freedom. The cost is a ratio on
+interval is not estimated (NaN), never a t-interval with one degree of freedom. Where the rows carry a
+`point_key` (the bed seed and impact point a pair sits on, shared by every V_in and w of a repeat), the
+interval is also given over points (n_points, point_half_width): pairs on one point share its surface
+and are not independent. The cost is a ratio on
 the same pairs: CPU seconds of the reference over those of the rung.
 """
 
@@ -54,6 +57,15 @@ surface roughness and depth of the settled bed."""
 GROUP_LABELS = {"incident_velocity": "V_in", "moisture": "w"}
 
 
+def by_point(diff: pd.Series, point: pd.Series) -> dict[str, float]:
+    """The interval over impact points: each point's mean paired difference (over its V_in and w),
+    then the t-interval of those means. Pairs that share an impact point share its surface, so this is
+    the interval to trust when a rung changes the packing; the per-pair one assumes independent pairs."""
+    per_point = diff.groupby(point.to_numpy()).mean().to_numpy(float)
+    stats = paired_difference(per_point)
+    return {"n_points": stats["n_pairs"], "point_half_width": stats["diff_half_width"]}
+
+
 def _groups(frame: pd.DataFrame, by: list[str]) -> Iterable[tuple[dict[str, float | str], pd.DataFrame]]:
     yield {"group": "all", **{k: math.nan for k in GROUP_LABELS}}, frame
     for values, sub in frame.groupby(by, sort=True):
@@ -95,8 +107,11 @@ def convergence_table(rows: pd.DataFrame, observables: list[str] | None = None,
                 stats = paired_difference((a[both] - b[both]).to_numpy(float))
                 ref_mean = float(b[both].mean()) if both.any() else math.nan
                 rel = abs(ref_mean) if ref_mean and math.isfinite(ref_mean) else math.nan
+                points = by_point(a[both] - b[both], sub.loc[both, "point_key"]) if "point_key" in sub else {}
                 out.append({
                     "rung": rung, "reference": reference, "observable": obs, **group, **cost, **stats,
+                    **points,
+                    "rel_point_half_width": points.get("point_half_width", math.nan) / rel,
                     "reference_mean": ref_mean, "rung_mean": float(a[both].mean()) if both.any() else math.nan,
                     "rel_diff": stats["diff_mean"] / rel, "rel_half_width": stats["diff_half_width"] / rel,
                     "zero_in_ci": bool(stats["diff_ci95_low"] <= 0 <= stats["diff_ci95_high"]),
@@ -133,4 +148,10 @@ def _cell(row: pd.Series) -> str:
     if not math.isfinite(row.rel_half_width):
         return f"{100 * row.rel_diff:+.1f}% (n={row.n_pairs}, no interval)"
     mark = "" if row.within_tolerance else (" *" if row.zero_in_ci else " **")
-    return f"{100 * row.rel_diff:+.1f} ± {100 * row.rel_half_width:.1f}%{mark} (n={row.n_pairs})"
+    points = ""
+    n_points = row.get("n_points", math.nan)
+    if math.isfinite(n_points) and n_points < row.n_pairs:
+        half = row.get("rel_point_half_width", math.nan)
+        points = (f"; {int(n_points)} points: ± {100 * half:.1f}%" if math.isfinite(half)
+                  else f"; {int(n_points)} points")
+    return f"{100 * row.rel_diff:+.1f} ± {100 * row.rel_half_width:.1f}%{mark} (n={row.n_pairs}{points})"

@@ -69,7 +69,7 @@ class Study:
         for rung in self.rungs:
             for run in rung.plan.impacts:
                 rows.append({"rung": rung.name, "reference": self.reference_of(rung), "run_id": run.id,
-                             "pair_key": pair_key(run), "bed_id": run.bed.id,
+                             "pair_key": pair_key(run), "point_key": point_key(run), "bed_id": run.bed.id,
                              "settings": settings_label(rung.settings)})
         return pd.DataFrame(rows)
 
@@ -81,6 +81,13 @@ def pair_key(run: ImpactRun) -> str:
                     if not is_rung_setting(f"{s}.{k}") and (s, k) != ("impact", "repeats")}
                 for s in SECTIONS if s != "analysis"}
     return json.dumps({"point": physical, "repeat": run.repeat}, sort_keys=True, default=str)
+
+
+def point_key(run: ImpactRun) -> str:
+    """The impact point a pair sits on: the bed seed's packing and the repeat's seeded target, shared by
+    every V_in and moisture of that repeat. Pairs on one point are not independent (the local surface
+    sets e_r and N_ej at every speed), so the tables also give the interval over points."""
+    return json.dumps({"bed_index": run.bed.index, "repeat": run.repeat})
 
 
 def settings_label(settings: dict[str, Any]) -> str:

@@ -211,3 +211,22 @@ def test_a_group_of_the_table_renders_on_its_own():
     table = convergence_table(rows, observables=["e_r"])
     md = markdown_table(table, {}, ["a", "b"], group="V_in=5 w=0")
     assert "(n=3)" in md and "(n=6)" not in md and len(md.strip().splitlines()) == 4
+
+
+def test_pairs_on_one_impact_point_count_once_in_the_interval_over_points():
+    """Three speeds on each of three points: the point's surface moves all its pairs alike, so the
+    per-pair interval is narrow and the interval over the three point means is the honest one."""
+    rng = np.random.default_rng(3)
+    offsets = np.repeat([0.3, -0.2, 0.1], 3) + rng.normal(0, 0.001, 9)
+    base = rng.normal(0.6, 0.1, 9)
+    common = {"incident_velocity": [1, 5, 7] * 3, "moisture": 0.0, "pair_key": [f"k{i}" for i in range(9)],
+              "point_key": np.repeat(["p0", "p1", "p2"], 3), "cpu_time_s": 1.0, "wall_time_s": 1.0}
+    rows = pd.concat([pd.DataFrame({**common, "rung": "a", "reference": "a", "e_r": base}),
+                      pd.DataFrame({**common, "rung": "b", "reference": "a", "e_r": base + offsets})])
+    pooled = convergence_table(rows, observables=["e_r"]).query("rung == 'b' and group == 'all'").iloc[0]
+    means = np.array([offsets[i:i + 3].mean() for i in (0, 3, 6)])
+    assert pooled.n_pairs == 9 and pooled.n_points == 3
+    assert pooled.point_half_width == pytest.approx(t_quantile_95(3) * means.std(ddof=1) / math.sqrt(3))
+    assert pooled.point_half_width > pooled.diff_half_width
+    md = markdown_table(convergence_table(rows, observables=["e_r"]), {}, ["a", "b"])
+    assert "(n=9; 3 points: ±" in md
