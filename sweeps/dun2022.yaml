@@ -39,12 +39,11 @@ bed:
   # settled bed in x10 stiffness stages to the impact's E (and wet it from there). The packing it gives
   # against one settled at the impact's E: tables/beds.csv (porosity, coordination, roughness, depth).
   settle_youngs_modulus_pa: 5.0e6
-  # Cost cut (bed preparation): every preparation stage (drop, cooling, relaxation, wetting) at
-  # dt = t_c/5 instead of t_c/10. Measured on the same 5 bed seeds against t_c/10
-  # (sweeps/convergence_beds.yaml): the same packing (porosity, coordination, roughness and depth
-  # within 0.3% on average) at about half the CPU time of a bed chain. A shorter free drop was tried
-  # there and costs more (bed.drop_time_factor stays 2).
-  settle_timestep_fraction: 0.2
+  # Not a cost cut: every preparation stage at dt = t_c/5 instead of t_c/10 halves a bed chain's CPU
+  # and keeps porosity, coordination, roughness and depth (sweeps/convergence_beds.yaml), but on 35
+  # impact points per preparation at 5 m/s, dry (sweeps/convergence_beds_points.yaml) it raises e_r
+  # by +0.117 [0.036, 0.198] (+21%) and lowers P by 24% and the crater area by 44%: the beds stay at t_c/10.
+  settle_timestep_fraction: 0.1
 
 impact:
   incident_velocity_m_s: [1, 2, 3, 4, 5, 6, 7]
