@@ -1,12 +1,14 @@
-# Bed preparation measured: the dun2022 beds as they were made before (a free drop of 2 free-fall
-# times of the loose packing's top, every preparation stage at dt = t_c/10) against the same
-# preparation at dt = t_c/5 (dt5), on the same 5 bed seeds (the same loose packings) and, for the
+# Bed preparation measured: the dun2022 beds (a free drop of 2 free-fall times of the loose
+# packing's top, every preparation stage at dt = t_c/10) against the same preparation at dt = t_c/5
+# (dt5), on the same 5 bed seeds (the same loose packings) and, for the
 # impacts, the same impact points:
 #   campaign converge sweeps/convergence_beds.yaml -j 2
 # tables/convergence_beds.md pairs the beds by seed and moisture: porosity, coordination number,
 # surface roughness and depth, and the preparation's CPU time. The drop is chaotic, so two rungs'
 # beds are different packings of the same grains; their impacts pair only by impact point, and their
-# differences carry the bed-to-bed spread (runs/dun2022: s_bed about s_point for N_ej).
+# differences carry the point-to-point spread; sweeps/convergence_beds_points.yaml hits 35 points per
+# preparation to tell. Result (2026-12-18): the packing measures agree within 0.3% (roughness 2.7%),
+# the impacts do not (e_r +21%, P -24% on 35 points): dt5 is rejected, dun2022 stays at t_c/10.
 extends: dun2022.yaml
 name: convergence_beds
 description: bed preparation (drop length, preparation time step) against the beds made before, paired by seed
