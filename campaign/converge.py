@@ -20,6 +20,7 @@ import pandas as pd
 
 from .plan import BedRun, ImpactRun, Plan, make_plan
 from .spec import SECTIONS, Sweep, expand_rungs, is_rung_setting, rung_sweep
+from .workspace import DONE
 
 if TYPE_CHECKING:
     from .workspace import Workspace
@@ -148,7 +149,7 @@ def bed_rows(study: Study, ws: Workspace) -> pd.DataFrame:
     for rung in study.rungs:
         for bed in {r.bed.id: r.bed for r in rung.plan.impacts}.values():
             status = ws.status(ws.bed_dir(bed.id))
-            if status.get("state") != "done":
+            if status.get("state") != DONE:
                 continue
             cost = bed_chain_cost(ws, bed)
             moisture = bed.point["liquid"]["moisture"]
