@@ -30,6 +30,9 @@ BED_EXCLUDED_FIELDS = {
     ("shortcuts", "frozen_distance_diameters"),
     ("shortcuts", "frozen_shell_diameters"),
     ("shortcuts", "flight"),
+    ("shortcuts", "sleep_after_impact_s"),
+    ("shortcuts", "sleep_speed_m_s"),
+    ("shortcuts", "sleep_interval_s"),
 }
 """Settings that select or use beds without changing one: impacts that differ only in these share beds."""
 

@@ -284,6 +284,8 @@ def shortcuts_record(point: dict[str, Any], num: Any) -> dict[str, Any]:
             "frozen_distance_diameters": sc.get("frozen_distance_diameters"),
             "frozen_shell_diameters": sc.get("frozen_shell_diameters"),
             "flight": sc.get("flight", "simulated"),
+            "sleep_after_impact_s": sc.get("sleep_after_impact_s"),
+            "sleep_speed_m_s": sc.get("sleep_speed_m_s"),
             "settle_youngs_modulus_pa": point["bed"].get("settle_youngs_modulus_pa"),
             "stiffness_policy": point["numerics"]["stiffness_policy"],
             "simulated_youngs_modulus_pa": num.youngs_modulus_pa,
