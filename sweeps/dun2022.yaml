@@ -88,3 +88,13 @@ shortcuts:
   # as it does between any two runs whose sums differ in rounding.
   frozen_shell_diameters: 5
   flight: closed_form
+  # Grains at rest fall asleep 10 ms after the incident grain reaches the surface: then every 2.5 ms,
+  # each grain slower than 1e-3 m/s that touches another is frozen for the rest of the impact (woken
+  # for the step of each contact dump). 98% of ejections are over by then (3.8 ms after the impact at
+  # the median). Measured on 60 paired impacts (V_in 1, 5, 7 m/s; w 0 and 0.03; 10 points;
+  # sweeps/convergence_sleep.yaml): 3.5x cheaper per impact, e_r equal to 8 digits, N_ej +0.9 +- 1.0%,
+  # V_ej at launch -0.5 +- 0.6%, P -4.1 +- 7.0%; V_ej at t_end +3.4 +- 2.4% (a landing ejectum meets a
+  # rigid bed); the crater area, a thresholded connected stretch, scatters (-14.5 +- 23.2%).
+  sleep_after_impact_s: 0.01
+  sleep_speed_m_s: 1.0e-3
+  sleep_interval_s: 2.5e-3
