@@ -11,14 +11,21 @@ interval and n, what the paper says, and a verdict:
 
 Wet-dry comparisons are paired: a wet impact and a dry one pair when they share V_in and the repeat,
 i.e. the bed seed (wet beds are relaxed from the dry bed of the same seed) and the impact point.
-Trends in V_in are least-squares fits over impacts with a Student-t interval on the coefficient. The
-spread of an observable is its standard deviation per (V_in, w) case; its trend in V_in has a
-bootstrap interval (impacts resampled within each case).
+Trends in V_in are least-squares fits over impacts. The spread of an observable is its standard
+deviation per (V_in, w) case; its trend in V_in has a bootstrap interval.
+
+Every interval is taken over impact points, not impacts: each repeat hits one seeded point of one bed
+seed at every V_in and w, so the impacts of a repeat share that point's surface and move together (the
+spread between points is the largest in the campaign). A mean is the mean of the points' means with a
+Student-t interval over the points; a fitted coefficient has a cluster-robust (CR1 sandwich) standard
+error with the points as clusters and t with points - 1 degrees of freedom; the bootstrap resamples
+points. A table without a `repeat` column is taken as independent impacts.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -34,6 +41,8 @@ FLAT_TOLERANCE = 0.2
 of the mean."""
 MIN_N = 3
 BOOTSTRAP = 2000
+POINT = "repeat"
+"""The runs-table column that names an impact's point (module docstring): the clusters of every interval."""
 
 
 @dataclass(frozen=True)
@@ -42,10 +51,20 @@ class Estimate:
     low: float
     high: float
     n: int
+    points: int | None = None
+    """Impact points the n values sit on; None: the values were taken as independent."""
 
     @property
     def estimable(self) -> bool:
         return self.n >= MIN_N and math.isfinite(self.low) and math.isfinite(self.high)
+
+
+def points_of(runs: pd.DataFrame | pd.Series) -> np.ndarray | None:
+    """Each row's impact point, or None when the table does not say (a hand-made table)."""
+    if isinstance(runs, pd.Series):
+        names = runs.index.names
+        return runs.index.get_level_values(POINT).to_numpy() if POINT in names else None
+    return runs[POINT].to_numpy() if POINT in runs else None
 
 
 def _finite(values: pd.Series) -> np.ndarray:
@@ -53,17 +72,31 @@ def _finite(values: pd.Series) -> np.ndarray:
     return v[np.isfinite(v)]
 
 
-def mean_estimate(values: pd.Series) -> Estimate:
-    v = _finite(values)
-    n = v.size
-    if n < MIN_N:
-        return Estimate(float(v.mean()) if n else math.nan, math.nan, math.nan, n)
-    half = t_quantile_95(n) * v.std(ddof=1) / math.sqrt(n)
-    return Estimate(float(v.mean()), float(v.mean() - half), float(v.mean() + half), n)
+def mean_estimate(values: pd.Series, points: np.ndarray | None = None) -> Estimate:
+    """The mean with its 95% interval: over the values, or over the points' means when each value's
+    impact point is given."""
+    v = pd.to_numeric(values, errors="coerce").to_numpy(float)
+    keep = np.isfinite(v)
+    if points is None:
+        v = v[keep]
+        n = v.size
+        if n < MIN_N:
+            return Estimate(float(v.mean()) if n else math.nan, math.nan, math.nan, n)
+        half = t_quantile_95(n) * v.std(ddof=1) / math.sqrt(n)
+        return Estimate(float(v.mean()), float(v.mean() - half), float(v.mean() + half), n)
+    means = pd.Series(v[keep]).groupby(np.asarray(points)[keep]).mean().to_numpy()
+    n, g = int(keep.sum()), means.size
+    centre = float(means.mean()) if g else math.nan
+    if n < MIN_N or g < 2:
+        return Estimate(centre, math.nan, math.nan, n, g)
+    half = t_quantile_95(g) * means.std(ddof=1) / math.sqrt(g)
+    return Estimate(centre, centre - half, centre + half, n, g)
 
 
-def polyfit_estimate(x: np.ndarray, y: np.ndarray, degree: int, coefficient: int) -> Estimate:
-    """Least-squares polynomial fit of y on x; the estimate of one coefficient (index = power)."""
+def polyfit_estimate(x: np.ndarray, y: np.ndarray, degree: int, coefficient: int,
+                     points: np.ndarray | None = None) -> Estimate:
+    """Least-squares polynomial fit of y on x; the estimate of one coefficient (index = power), its
+    interval cluster-robust over the impact points when they are given."""
     keep = np.isfinite(x) & np.isfinite(y)
     x, y = x[keep], y[keep]
     n = x.size
@@ -73,11 +106,21 @@ def polyfit_estimate(x: np.ndarray, y: np.ndarray, degree: int, coefficient: int
     coef, *_ = np.linalg.lstsq(design, y, rcond=None)
     resid = y - design @ coef
     dof = n - degree - 1
-    cov = (resid @ resid / dof) * np.linalg.inv(design.T @ design)
-    se = math.sqrt(cov[coefficient, coefficient])
-    half = t_quantile_95(dof + 1) * se  # t with dof degrees of freedom
+    bread = np.linalg.inv(design.T @ design)
     c = float(coef[coefficient])
-    return Estimate(c, c - half, c + half, n)
+    if points is None:
+        cov = (resid @ resid / dof) * bread
+        half = t_quantile_95(dof + 1) * math.sqrt(cov[coefficient, coefficient])  # t with dof degrees of freedom
+        return Estimate(c, c - half, c + half, n)
+    labels = np.asarray(points)[keep]
+    groups = pd.unique(labels)
+    g = groups.size
+    if g < 2:
+        return Estimate(c, math.nan, math.nan, n, g)
+    scores = np.array([design[labels == k].T @ resid[labels == k] for k in groups])
+    cov = (g / (g - 1)) * ((n - 1) / dof) * bread @ (scores.T @ scores) @ bread  # CR1
+    half = t_quantile_95(g) * math.sqrt(cov[coefficient, coefficient])  # t with g - 1 degrees of freedom
+    return Estimate(c, c - half, c + half, n, g)
 
 
 def paired_differences(runs: pd.DataFrame, observable: str, wet: float, dry: float = 0.0,
@@ -92,31 +135,48 @@ def paired_differences(runs: pd.DataFrame, observable: str, wet: float, dry: flo
 
 
 def spread_trend(runs: pd.DataFrame, observable: str, seed: int = 20220052) -> Estimate:
-    """Slope of the per-(V_in, w) standard deviation against V_in, with a bootstrap 95% interval."""
-    groups = [(v, _finite(g[observable])) for (v, _), g in runs.groupby(["incident_velocity", "moisture"])
-              if observable in g]
-    groups = [(v, vals) for v, vals in groups if vals.size >= 2]
-    if len({v for v, _ in groups}) < 2:
-        return Estimate(math.nan, math.nan, math.nan, sum(vals.size for _, vals in groups))
-    x = np.array([v for v, _ in groups], float)
-
+    """Slope of the per-(V_in, w) standard deviation against V_in, with a bootstrap 95% interval that
+    resamples impact points (each drawn point brings its impacts in every case), or impacts within
+    each case when the table has no points."""
+    if observable not in runs:
+        return Estimate(math.nan, math.nan, math.nan, 0)
+    point_ids = points_of(runs)
+    table = pd.DataFrame({"v": runs.incident_velocity.to_numpy(float), "w": runs.moisture.to_numpy(float),
+                          "y": pd.to_numeric(runs[observable], errors="coerce").to_numpy(float)})
+    # without points, the k-th impact of every case stands in a column of its own: resampling the
+    # columns then resamples each case's impacts, independently of the other cases' values
+    table["point"] = point_ids if point_ids is not None else table.groupby(["v", "w"]).cumcount().to_numpy()
+    table = table.dropna(subset=["y"])
+    grid = table.pivot_table(index=["v", "w"], columns="point", values="y", aggfunc="mean")
+    grid = grid[grid.notna().sum(axis=1) >= 2]
+    n = int(grid.notna().to_numpy().sum())
+    x = grid.index.get_level_values("v").to_numpy(float)
+    if np.unique(x).size < 2:
+        return Estimate(math.nan, math.nan, math.nan, n)
     xc = x - x.mean()
 
     def slope(stds: np.ndarray) -> np.ndarray:  # least-squares slope of each row of stds on x
         return stds @ xc / (xc @ xc)
 
-    point = float(slope(np.array([vals.std(ddof=1) for _, vals in groups])))
-    rng = np.random.default_rng(seed)
-    boot_stds = np.column_stack([vals[rng.integers(0, vals.size, (BOOTSTRAP, vals.size))].std(axis=1, ddof=1)
-                                 for _, vals in groups])
-    low, high = np.percentile(slope(boot_stds), [2.5, 97.5])
-    return Estimate(point, float(low), float(high), sum(vals.size for _, vals in groups))
+    m = grid.to_numpy(float)  # cases x points, NaN where a point has no value in a case
+    centre = float(slope(np.nanstd(m, axis=1, ddof=1)))
+    draws = np.random.default_rng(seed).integers(0, m.shape[1], (BOOTSTRAP, m.shape[1]))
+    with warnings.catch_warnings():  # a draw with fewer than 2 values in a case has no spread: NaN
+        warnings.simplefilter("ignore", RuntimeWarning)
+        slopes = slope(np.nanstd(m[:, draws], axis=2, ddof=1).T)  # BOOTSTRAP x cases -> BOOTSTRAP
+    low, high = np.nanpercentile(slopes, [2.5, 97.5])
+    return Estimate(centre, float(low), float(high), n, m.shape[1] if point_ids is not None else None)
+
+
+def too_few(est: Estimate) -> str:
+    on = "" if est.points is None else f" on {est.points} impact point{'s' if est.points != 1 else ''}"
+    return f"too few values for an interval (n = {est.n}{on})"
 
 
 def verdict_sign(est: Estimate, expected: int) -> tuple[str, str]:
     """A direction: +1 the paper says it rises, -1 it falls."""
     if not est.estimable:
-        return NOT_TESTABLE, f"too few values for an interval (n = {est.n})"
+        return NOT_TESTABLE, too_few(est)
     if est.low > 0 or est.high < 0:
         if (est.low > 0) == (expected > 0):
             return REPRODUCED, "the 95% interval lies on the paper's side of zero"
@@ -126,7 +186,7 @@ def verdict_sign(est: Estimate, expected: int) -> tuple[str, str]:
 
 def verdict_range(est: Estimate, low: float, high: float) -> tuple[str, str]:
     if not est.estimable:
-        return NOT_TESTABLE, f"too few values for an interval (n = {est.n})"
+        return NOT_TESTABLE, too_few(est)
     if est.high < low or est.low > high:
         return NOT_REPRODUCED, f"the 95% interval lies outside {low:g}-{high:g}"
     return REPRODUCED, f"the 95% interval overlaps {low:g}-{high:g}"
@@ -169,7 +229,7 @@ def _range_claim(observable: str, low: float, high: float, dry: bool = True, wet
             sub = runs[np.isclose(runs.moisture, w[-1])]
         else:
             sub = _dry(runs) if dry else runs
-        est = mean_estimate(sub[observable])
+        est = mean_estimate(sub[observable], points_of(sub))
         return (est, *verdict_range(est, low, high))
     return check
 
@@ -181,7 +241,8 @@ def _trend_claim(observable: str, expected: int, subset: Callable[[pd.DataFrame]
             return None, NOT_TESTABLE, why
         sub = subset(runs)
         est = polyfit_estimate(sub.incident_velocity.to_numpy(float),
-                               pd.to_numeric(sub[observable], errors="coerce").to_numpy(float), degree, coefficient)
+                               pd.to_numeric(sub[observable], errors="coerce").to_numpy(float), degree, coefficient,
+                               points_of(sub))
         return (est, *verdict_sign(est, expected))
     return check
 
@@ -195,12 +256,12 @@ def _flat_claim(observable: str):
         if len(v) < 2:
             return None, NOT_TESTABLE, "fewer than two V_in"
         slope = polyfit_estimate(dry.incident_velocity.to_numpy(float),
-                                 pd.to_numeric(dry[observable], errors="coerce").to_numpy(float), 1, 1)
+                                 pd.to_numeric(dry[observable], errors="coerce").to_numpy(float), 1, 1, points_of(dry))
         span = v[-1] - v[0]
         mean = float(np.nanmean(pd.to_numeric(dry[observable], errors="coerce")))
-        change = Estimate(slope.value * span, slope.low * span, slope.high * span, slope.n)
+        change = Estimate(slope.value * span, slope.low * span, slope.high * span, slope.n, slope.points)
         if not change.estimable:
-            return change, NOT_TESTABLE, f"too few values for an interval (n = {change.n})"
+            return change, NOT_TESTABLE, too_few(change)
         band = FLAT_TOLERANCE * abs(mean)
         if -band <= change.low and change.high <= band:
             return change, REPRODUCED, (f"the change over {v[0]:g}-{v[-1]:g} m/s stays within "
@@ -224,7 +285,7 @@ def _paired_claim(observable: str, expected: int, wet: str = "wettest", dry: str
             return None, NOT_TESTABLE, "the moisture levels this needs were not run"
         chosen = None if speeds is None else (v[:2] if speeds == "low" else v[-2:])
         diff = paired_differences(runs, observable, a[0], b[0], chosen)
-        est = mean_estimate(diff)
+        est = mean_estimate(diff, points_of(diff))
         return (est, *verdict_sign(est, expected))
     return check
 
@@ -244,9 +305,9 @@ def _dry_tension_claim(runs: pd.DataFrame):
     dry = _dry(runs)
     frac = pd.to_numeric(dry.n_tension, errors="coerce") / (
         pd.to_numeric(dry.n_tension, errors="coerce") + pd.to_numeric(dry.n_compression, errors="coerce"))
-    est = mean_estimate(frac)
+    est = mean_estimate(frac, points_of(dry))
     if not est.estimable:
-        return est, NOT_TESTABLE, f"too few values for an interval (n = {est.n})"
+        return est, NOT_TESTABLE, too_few(est)
     if est.high < 0.01:
         return est, REPRODUCED, "fewer than 1% of the dry contacts pull"
     return est, NOT_REPRODUCED, ("dry contacts pull while they unload: LIGGGHTS' hooke dashpot (no limitForce) "
@@ -264,9 +325,10 @@ def _wet_nonlinear(runs: pd.DataFrame):
     sub = runs[np.isclose(runs.moisture, max(w))]
     if why := _missing(sub, "n_ej"):
         return None, NOT_TESTABLE, why
-    est = polyfit_estimate(sub.incident_velocity.to_numpy(float), pd.to_numeric(sub.n_ej, errors="coerce").to_numpy(float), 2, 2)
+    est = polyfit_estimate(sub.incident_velocity.to_numpy(float), pd.to_numeric(sub.n_ej, errors="coerce").to_numpy(float),
+                           2, 2, points_of(sub))
     if not est.estimable:
-        return est, NOT_TESTABLE, f"too few values for an interval (n = {est.n})"
+        return est, NOT_TESTABLE, too_few(est)
     if est.low > 0 or est.high < 0:
         return est, REPRODUCED, "the quadratic term of N_ej(V_in) differs from zero"
     return est, NOT_REPRODUCED, "no detectable curvature: the quadratic term's interval contains zero"
@@ -277,8 +339,8 @@ def _dry_linear(runs: pd.DataFrame):
         return None, NOT_TESTABLE, why
     dry = _dry(runs)
     x, y = dry.incident_velocity.to_numpy(float), pd.to_numeric(dry.n_ej, errors="coerce").to_numpy(float)
-    slope = polyfit_estimate(x, y, 1, 1)
-    curve = polyfit_estimate(x, y, 2, 2)
+    slope = polyfit_estimate(x, y, 1, 1, points_of(dry))
+    curve = polyfit_estimate(x, y, 2, 2, points_of(dry))
     verdict, why = verdict_sign(slope, +1)
     if verdict == REPRODUCED and curve.estimable and (curve.low > 0 or curve.high < 0):
         return slope, NOT_REPRODUCED, f"N_ej rises but not linearly (quadratic term {curve.value:.3g}, interval excludes 0)"
@@ -341,7 +403,8 @@ CLAIMS: list[Claim] = [
 
 def claims_table(runs: pd.DataFrame, claims: list[Claim] | None = None) -> pd.DataFrame:
     """One row per claim: id, section, statement, observable, test, paper, measured, ci95_low,
-    ci95_high, n, verdict, why."""
+    ci95_high, n (values), n_points (the impact points they sit on, over which the interval is taken;
+    NaN: the values were independent), verdict, why."""
     rows = []
     for claim in claims or CLAIMS:
         est, verdict, why = claim.check(runs) if len(runs) else (None, NOT_TESTABLE, "no finished impacts")
@@ -349,6 +412,7 @@ def claims_table(runs: pd.DataFrame, claims: list[Claim] | None = None) -> pd.Da
                      "observable": claim.observable, "test": claim.test, "paper": claim.paper,
                      "measured": est.value if est else math.nan, "ci95_low": est.low if est else math.nan,
                      "ci95_high": est.high if est else math.nan, "n": est.n if est else 0,
+                     "n_points": est.points if est and est.points is not None else math.nan,
                      "verdict": verdict, "why": why})
     return pd.DataFrame(rows)
 
@@ -357,8 +421,9 @@ def claims_text(table: pd.DataFrame) -> str:
     """The claims as printed lines: verdict, statement, measured value with its interval."""
     lines = []
     for _, r in table.iterrows():
+        on = f" on {int(r.n_points)} points" if "n_points" in r and math.isfinite(r.n_points) else ""
         value = "" if not math.isfinite(r.measured) else (
-            f"{r.measured:.3g} [{r.ci95_low:.3g}, {r.ci95_high:.3g}], n = {r.n}" if math.isfinite(r.ci95_low)
-            else f"{r.measured:.3g} (no interval, n = {r.n})")
+            f"{r.measured:.3g} [{r.ci95_low:.3g}, {r.ci95_high:.3g}], n = {r.n}{on}" if math.isfinite(r.ci95_low)
+            else f"{r.measured:.3g} (no interval, n = {r.n}{on})")
         lines.append(f"  {r.verdict:>17}  {r.statement} -- {r.test}: {value or 'n/a'}; paper: {r.paper}. {r.why}")
     return "\n".join(lines)

@@ -422,6 +422,8 @@ def claim_cell(row: pd.Series | None, missing: str) -> str:
     if row is None:
         return missing
     value = interval_cell(row.measured, row.ci95_low, row.ci95_high, row.n) if _finite(row.measured) else ""
+    if value and _finite(row.get("n_points")):  # the interval is over these impact points
+        value += f" on {int(float(row.n_points))} points"
     why = f" ({row.why})" if row.verdict == NOT_TESTABLE and isinstance(row.get("why"), str) and row.why else ""
     return f"{value + ', ' if value else ''}**{row.verdict}**{why}"
 

@@ -12,7 +12,10 @@ from analysis.claims import (
     NOT_TESTABLE,
     REPRODUCED,
     claims_table,
+    claims_text,
+    mean_estimate,
     paired_differences,
+    points_of,
     polyfit_estimate,
     spread_trend,
 )
@@ -86,3 +89,81 @@ def test_fit_interval_covers_a_known_slope_and_spread_trend_sees_a_falling_sprea
                          "e_r": 0.5 + rng.normal(0, 1.0, x.size) * 0.1 / x})
     trend = spread_trend(runs, "e_r")
     assert trend.high < 0
+
+
+def campaign_with_point_effects(rng, points: int = 10, noise: float = 0.02) -> pd.DataFrame:
+    """Dry and wet impacts at V_in 1..7 on `points` impact points, each point with its own offset and
+    its own slope in V_in (a rough point raises e_r at every speed, more at the higher ones): the
+    impacts of a point move together, as on a real bed."""
+    rows = []
+    for rep in range(points):
+        offset, slope = rng.normal(0, 0.05), rng.normal(0, 0.03)
+        for v in range(1, 8):
+            for w in (0.0, 0.03):
+                rows.append({"incident_velocity": float(v), "moisture": w, "repeat": rep,
+                             "e_r": 0.5 + offset + 0.02 * v + slope * (v - 4) + (0.05 if w else 0.0)
+                             + rng.normal(0, noise)})
+    return pd.DataFrame(rows)
+
+
+def test_intervals_are_over_impact_points_and_cover_the_truth():
+    """95% intervals over the points cover the true mean, slope and wet-dry difference in about 95% of
+    campaigns; intervals that took the 70 dry impacts as independent would cover far less often."""
+    rng = np.random.default_rng(7)
+    covered = {"mean": 0, "slope": 0, "naive_mean": 0, "naive_slope": 0, "paired": 0}
+    trials = 300
+    for _ in range(trials):
+        runs = campaign_with_point_effects(rng)
+        dry = runs[runs.moisture == 0]
+        mean = mean_estimate(dry.e_r, points_of(dry))
+        naive = mean_estimate(dry.e_r)
+        covered["mean"] += mean.low < 0.58 < mean.high
+        covered["naive_mean"] += naive.low < 0.58 < naive.high
+        slope = polyfit_estimate(dry.incident_velocity.to_numpy(), dry.e_r.to_numpy(), 1, 1, points_of(dry))
+        naive_slope = polyfit_estimate(dry.incident_velocity.to_numpy(), dry.e_r.to_numpy(), 1, 1)
+        covered["slope"] += slope.low < 0.02 < slope.high
+        covered["naive_slope"] += naive_slope.low < 0.02 < naive_slope.high
+        diff = paired_differences(runs, "e_r", 0.03)
+        paired = mean_estimate(diff, points_of(diff))
+        covered["paired"] += paired.low < 0.05 < paired.high
+        assert (mean.n, mean.points, slope.points, paired.points) == (70, 10, 10, 10)
+    rate = {k: v / trials for k, v in covered.items()}
+    assert 0.90 <= rate["mean"] <= 0.99 and 0.90 <= rate["slope"] <= 0.99 and 0.90 <= rate["paired"]
+    assert rate["naive_mean"] < 0.85 and rate["naive_slope"] < 0.85, rate
+
+
+def test_point_interval_is_the_t_interval_of_the_point_means():
+    runs = campaign_with_point_effects(np.random.default_rng(2), points=6)
+    dry = runs[runs.moisture == 0]
+    est = mean_estimate(dry.e_r, points_of(dry))
+    means = dry.groupby("repeat").e_r.mean()
+    half = 2.5706 * means.std(ddof=1) / np.sqrt(6)  # t_{0.975, 5}
+    assert est.value == pytest.approx(means.mean()) and est.high - est.value == pytest.approx(half, rel=1e-4)
+    # one point: a mean but no interval; a table without points: the values taken as independent
+    one = dry[dry.repeat == 0]
+    assert not mean_estimate(one.e_r, points_of(one)).estimable
+    assert mean_estimate(dry.e_r).points is None and mean_estimate(dry.e_r).estimable
+
+
+def test_claims_table_reports_the_points_and_the_spread_trend_resamples_them():
+    runs = campaign_with_point_effects(np.random.default_rng(4))
+    table = claims_table(runs).set_index("id")
+    assert table.loc["e_r_rises_with_v", "n"] == 70 and table.loc["e_r_rises_with_v", "n_points"] == 10
+    assert "on 10 points" in claims_text(table.reset_index())
+    trend = spread_trend(runs, "e_r")
+    assert trend.points == 10 and trend.low <= trend.value <= trend.high
+    # the centre is the least-squares slope of the per-case standard deviations on V_in
+    stds = runs.groupby(["incident_velocity", "moisture"]).e_r.std()
+    x = stds.index.get_level_values(0).to_numpy(float)
+    assert trend.value == pytest.approx(np.polyfit(x, stds.to_numpy(), 1)[0])
+    no_points = spread_trend(runs.drop(columns="repeat"), "e_r")
+    assert no_points.points is None and no_points.value == pytest.approx(trend.value)
+
+
+def test_reproduction_page_says_what_points_an_interval_is_over():
+    from studies.reproduction import claim_cell
+
+    row = pd.Series({"measured": 0.55, "ci95_low": 0.5, "ci95_high": 0.6, "n": 70, "n_points": 10.0,
+                     "verdict": REPRODUCED, "why": ""})
+    assert claim_cell(row, "-").startswith("0.55 [0.5, 0.6] n=70 on 10 points")
+    assert "points" not in claim_cell(row.drop("n_points"), "-")  # a claims.csv from before the points
