@@ -165,5 +165,5 @@ def test_reproduction_page_says_what_points_an_interval_is_over():
 
     row = pd.Series({"measured": 0.55, "ci95_low": 0.5, "ci95_high": 0.6, "n": 70, "n_points": 10.0,
                      "verdict": REPRODUCED, "why": ""})
-    assert claim_cell(row, "-").startswith("0.55 [0.5, 0.6] n=70 on 10 points")
+    assert claim_cell(row, "-").startswith("0.550 [0.500, 0.600] n=70 on 10 points")
     assert "points" not in claim_cell(row.drop("n_points"), "-")  # a claims.csv from before the points
