@@ -90,8 +90,8 @@ shortcuts:
   flight: closed_form
   # Grains at rest fall asleep 10 ms after the incident grain reaches the surface: then every 2.5 ms,
   # each grain slower than 1e-3 m/s that touches another is frozen for the rest of the impact (woken
-  # for the step of each contact dump). 98% of ejections are over by then (3.8 ms after the impact at
-  # the median). Measured on 60 paired impacts (V_in 1, 5, 7 m/s; w 0 and 0.03; 10 points;
+  # for the step of each contact dump). 97.7% of ejections are over by then (2.6 ms after the impact at
+  # the median, 957 ejections of a whole campaign). Measured on 60 paired impacts (V_in 1, 5, 7 m/s; w 0 and 0.03; 10 points;
   # sweeps/convergence_sleep.yaml): 3.5x cheaper per impact, e_r equal to 8 digits, N_ej +0.9 +- 1.0%,
   # V_ej at launch -0.5 +- 0.6%, P -4.1 +- 7.0%; V_ej at t_end +3.4 +- 2.4% (a landing ejectum meets a
   # rigid bed); the crater area, a thresholded connected stretch, scatters (-14.5 +- 23.2%).
