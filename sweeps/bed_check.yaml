@@ -17,3 +17,7 @@ impact:
 
 liquid:
   moisture: [0]
+
+# measured before grains slept (shortcuts.sleep_after_impact_s); kept off so its runs stay the ones measured
+shortcuts:
+  sleep_after_impact_s: null

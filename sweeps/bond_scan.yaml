@@ -15,3 +15,7 @@ liquid:
   moisture: [0, 0.03]
   cohesion: bond_number
   target_bond_number: [0.012, 0.1, 1, 10, 79]
+
+# sleeping grains were measured at the paper's surface tension only; off for the scaled cohesion
+shortcuts:
+  sleep_after_impact_s: null

@@ -30,3 +30,7 @@ convergence:
   rungs:
     - {name: drop2_dt10, settings: {bed.drop_time_factor: 2.0, bed.settle_timestep_fraction: 0.1}}
     - {name: dt5, settings: {bed.drop_time_factor: 2.0, bed.settle_timestep_fraction: 0.2}}
+
+# measured before grains slept (shortcuts.sleep_after_impact_s); kept off so its runs stay the ones measured
+shortcuts:
+  sleep_after_impact_s: null

@@ -29,3 +29,7 @@ convergence:
     - {name: distance15, settings: {shortcuts.frozen_distance_diameters: 15}}
     - {name: depth15, settings: {shortcuts.frozen_depth_diameters: 15}}
     - {name: both15, settings: {shortcuts.frozen_distance_diameters: 15, shortcuts.frozen_depth_diameters: 15}}
+
+# measured before grains slept (shortcuts.sleep_after_impact_s); kept off so its runs stay the ones measured
+shortcuts:
+  sleep_after_impact_s: null

@@ -17,6 +17,7 @@ liquid:
 
 shortcuts:
   frozen_shell_diameters: null
+  sleep_after_impact_s: null   # measured before grains slept: kept off so its runs stay the ones measured
 
 convergence:
   faithful: all_kept

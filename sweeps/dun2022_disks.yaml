@@ -19,3 +19,4 @@ numerics:
 
 shortcuts:
   geometry: disks
+  sleep_after_impact_s: null   # sleeping grains were measured on the monolayer only
