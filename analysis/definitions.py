@@ -22,6 +22,9 @@ DEFINITIONS: dict[str, tuple[Any, str]] = {
     "crater_window_diameters": (
         1.0, "x-window of the surface profiles the crater is measured on, in <d>: narrower than the ejection "
         "surface window, since a running maximum fills depressions narrower than itself"),
+    "crater_span_diameters": (
+        20.0, "x-span around the impact point over which the excavated area (the surface's fall, where it "
+        "fell, integrated over x) is summed, in <d>: no threshold, so one bin cannot cut the crater in two"),
     "chain_window_diameters": (
         20.0, "contacts within this x-window around the impact point count as near the crater, in <d>"),
 }

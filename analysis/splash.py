@@ -27,6 +27,10 @@ Definitions (the same words stand in the README):
   h_lift left out); the crater is the connected stretch around the impact point where the surface
   fell by more than `crater_depth_diameters` <d>: its width, depth (largest fall) and area (integral of
   the fall over the width, m2 in the plane).
+- Excavated area (`crater_excavated_area_m2`): the fall of the surface, where it fell, integrated over the
+  `crater_span_diameters` around the impact point. The crater area above depends on a threshold and on
+  connectedness, so one bin crossing the threshold cuts or joins the crater and the area jumps between
+  two runs that differ in rounding; the excavated area has neither and moves by what the bins move.
 - Contact network (per-contact dump at the last snapshot): the normal force projected on the line
   of centres, > 0 compression, < 0 tension (liquid bridges); counts, total and mean magnitude of
   each; tension chains are connected clusters of tension contacts, their length the number of
@@ -217,6 +221,13 @@ def crater(before: SurfaceProfile, after: SurfaceProfile, target_x_m: float, dep
     return out
 
 
+def excavated_area_m2(before: SurfaceProfile, after: SurfaceProfile, target_x_m: float, span_m: float) -> float:
+    """The surface's fall where it fell, integrated over the bins within span_m/2 of target_x (periodic)."""
+    gap = np.abs(np.mod(before.x_m - target_x_m + before.length_m / 2, before.length_m) - before.length_m / 2)
+    fall = np.clip(before.z_m - after.z_m, 0.0, None)
+    return float(np.sum(fall[gap <= span_m / 2]) * before.bin_width_m)
+
+
 def surface_after(last: pd.DataFrame, before: SurfaceProfile, incident_id: int, lift_height_m: float) -> SurfaceProfile:
     """The bed's surface at t_end, leaving out grains still in flight (above h_lift over z_s)."""
     bed = last[last.id != incident_id]
@@ -270,6 +281,7 @@ def analyse_impact(run_dir: Path, analysis: dict[str, Any] | None = None) -> dic
         "ke_end_j": ke_end,
         "t_end_s": full[-1].timestep * dt,
         **crater(fine_before, after, target, an["crater_depth_diameters"] * dmean),
+        "crater_excavated_area_m2": excavated_area_m2(fine_before, after, target, an["crater_span_diameters"] * dmean),
         **contact_network_stats(run_dir, length, target, an["chain_window_diameters"] * dmean, geometry),
         "kinetic_energy_j": [[s.timestep * dt, kinetic_energy_j(s.atoms)] for s in full],
         "geometry": geometry,

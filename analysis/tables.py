@@ -22,7 +22,7 @@ OBSERVABLES = ["e_r", "n_ej", "v_ej", "energy_ratio"]
 
 MORE_OBSERVABLES = ["rebounded", "n_left", "n_returned", "n_pulled_back", "v_ej_launch", "v_ej_all_left", "v_ej_t_end",
                     "rebound_angle_deg", "ejection_angle_deg", "crater_width_m", "crater_depth_m",
-                    "crater_area_m2", "n_compression", "n_tension", "tension_chain_mean_grains", "bond_number"]
+                    "crater_area_m2", "crater_excavated_area_m2", "n_compression", "n_tension", "tension_chain_mean_grains", "bond_number"]
 """Further per-impact numbers summarised per case (ejecta readings, crater, contact network)."""
 
 KEY_COLUMNS = ["case_id", "run_id", "incident_velocity", "moisture", "repeat", "bed_id"]

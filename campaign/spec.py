@@ -296,6 +296,7 @@ class Analysis(Section):
     ejection_speed_definition: Literal[SPEED_DEFINITIONS] = _definition("ejection_speed_definition")
     crater_depth_diameters: axis(Num, gt=0) = _definition("crater_depth_diameters")
     crater_window_diameters: axis(Num, gt=0) = _definition("crater_window_diameters")
+    crater_span_diameters: axis(Num, gt=0) = _definition("crater_span_diameters")
     chain_window_diameters: axis(Num, gt=0) = _definition("chain_window_diameters")
 
 

@@ -13,6 +13,7 @@ from analysis.splash import (
     G_M_S2,
     crater,
     ejecta_table,
+    excavated_area_m2,
     ejection_summary,
     incident_stats,
     kinetic_energy_j,
@@ -119,6 +120,29 @@ def test_crater_of_known_shape():
     assert c["crater_centre_x_m"] == pytest.approx(centre, abs=before.bin_width_m)
     # no crater when nothing fell
     assert crater(before, before, centre, 0.25 * D)["crater_width_m"] == 0.0
+
+
+def test_excavated_area_needs_no_threshold_and_wraps_around_the_bed():
+    before = flat_surface(0.01)
+    x, w = before.x_m, before.bin_width_m
+    centre = 0.0125
+    # two pits 2 <d> apart with a bin between them that fell less than the crater threshold, and a rim
+    fall = np.zeros_like(x)
+    fall[np.abs(x - (centre - 1.5 * D)) < 0.8 * D] = 0.5 * D
+    fall[np.abs(x - (centre + 1.5 * D)) < 0.8 * D] = 0.4 * D
+    fall[np.abs(x - centre) < 0.5 * w] = 0.2 * D
+    fall[np.abs(x - (centre + 4 * D)) < D] = -0.3 * D  # a rim: surface rose, not counted
+    after = type(before)(x, before.z_m - fall, before.length_m, before.window_m)
+    c = crater(before, after, centre - 1.5 * D, 0.25 * D)
+    pits = np.sum(np.clip(fall, 0, None)) * w
+    assert c["crater_area_m2"] < 0.6 * pits  # the threshold cuts the crater at the shallow bin
+    assert excavated_area_m2(before, after, centre, 20 * D) == pytest.approx(pits)
+    # only the span counts; the span is periodic like the bed
+    assert excavated_area_m2(before, after, centre - 1.5 * D, 1.0 * D) == pytest.approx(
+        np.sum(fall[np.abs(x - (centre - 1.5 * D)) <= 0.5 * D]) * w)
+    shifted = type(before)(x, np.roll(after.z_m, x.size // 2), before.length_m, before.window_m)
+    assert excavated_area_m2(before, shifted, np.mod(centre + before.length_m / 2, before.length_m), 20 * D) \
+        == pytest.approx(pits)
 
 
 def test_kinetic_energy():
