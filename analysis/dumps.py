@@ -35,6 +35,7 @@ This module must not import the ``campaign`` package.
 from __future__ import annotations
 
 import gzip
+import io
 import itertools
 import os
 import re
@@ -355,8 +356,8 @@ def _parse_block(
     n, ncol = len(lines), len(columns)
     if n == 0:
         return np.empty((0, ncol), dtype=np.float64)
-    arr = None
-    if ncol > 0:
+    arr = _finite_numbers(lines, ncol)
+    if arr is None and ncol > 0:  # not a clean block: numpy's stricter parser, then the diagnosis
         try:
             arr = np.loadtxt(lines, dtype=np.float64, comments=None, ndmin=2)
         except ValueError:
@@ -375,6 +376,22 @@ def _parse_block(
             f"non-finite value {lines[bad].split()[col]!r} in column {columns[col]!r} "
             "(the simulation blew up?); pass allow_nan=True to read it anyway",
         )
+    return arr
+
+
+def _finite_numbers(lines: list[str], ncol: int) -> np.ndarray | None:
+    """The (len(lines), ncol) array of a block of whitespace-separated finite numbers, by pandas' C
+    parser (several times numpy's loadtxt); None for anything else (a short or long row, a word, a
+    non-finite value), which the strict path then parses or diagnoses."""
+    if not lines or ncol == 0:
+        return None
+    text = "".join(lines) if lines[0].endswith("\n") else "\n".join(lines)
+    try:
+        arr = pd.read_csv(io.StringIO(text), sep=r"\s+", header=None, dtype=np.float64, engine="c").to_numpy()
+    except (ValueError, pd.errors.ParserError, pd.errors.EmptyDataError):
+        return None
+    if arr.shape != (len(lines), ncol) or not np.isfinite(arr).all():
+        return None
     return arr
 
 
@@ -569,6 +586,9 @@ def read_dump_stacked(path: PathLike, *, allow_nan: bool = False) -> pd.DataFram
     The same rows as concatenating :func:`read_dump`'s frames, in one allocation: an impact's motion
     dump has hundreds of snapshots, and a DataFrame per snapshot was most of the analysis time. An empty
     file gives an empty frame; a snapshot with other columns than the first is a format error."""
+    fast = _stacked_well_formed(path, allow_nan)
+    if fast is not None:
+        return fast
     blocks: list[np.ndarray] = []
     steps: list[np.ndarray] = []
     names: list[str] | None = None
@@ -585,6 +605,68 @@ def read_dump_stacked(path: PathLike, *, allow_nan: bool = False) -> pd.DataFram
         return pd.DataFrame({"timestep": np.empty(0, np.int64)})
     frame = _to_frame(np.concatenate(blocks), names, _INT_ATOM_COLUMNS)
     frame["timestep"] = np.concatenate(steps)
+    return frame
+
+
+def _stacked_well_formed(path: PathLike, allow_nan: bool) -> pd.DataFrame | None:
+    """read_dump_stacked's frame in one parse of every data line, for a file that is well formed; None
+    for anything else, which the validating reader then reads (and names the fault of, with its line).
+
+    An impact's motion dump has about a thousand snapshots: per-snapshot parsing was most of the
+    campaign's own work. The checks are the validating reader's: the headers in order, the counts, finite
+    boxes, the same columns in every snapshot, numbers only, integers where they must be, no atom twice."""
+    with _open_text(path) as f:
+        text = f.read()
+    if not text:
+        return None
+    if not text.endswith("\n"):
+        return None
+    lines = text.split("\n")[:-1]
+    spans: list[tuple[int, int, int]] = []  # (timestep, first data line, count)
+    header: list[str] | None = None
+    i = 0
+    try:
+        while i < len(lines):
+            if lines[i] != "ITEM: TIMESTEP" or lines[i + 2] != "ITEM: NUMBER OF ATOMS":
+                return None
+            timestep, n = int(lines[i + 1]), int(lines[i + 3])
+            if n < 0 or not lines[i + 4].startswith("ITEM: BOX BOUNDS"):
+                return None
+            box = np.array([lines[i + 5 + k].split() for k in range(3)], dtype=float)
+            if box.shape != (3, 2) or not np.all(np.isfinite(box)) or np.any(box[:, 0] > box[:, 1]):
+                return None
+            if not lines[i + 8].startswith("ITEM: ATOMS"):
+                return None
+            cols = lines[i + 8].split()[2:]
+            if header is None:
+                header = cols
+            elif cols != header:
+                return None
+            spans.append((timestep, i + 9, n))
+            i += 9 + n
+    except (IndexError, ValueError):
+        return None
+    if i != len(lines) or header is None or len(set(header)) != len(header):
+        return None
+    data = [ln for _, first, n in spans for ln in lines[first:first + n]]
+    if any(ln.startswith("ITEM:") for ln in data):
+        return None
+    ncol = len(header)
+    arr = np.empty((0, ncol)) if not data else _finite_numbers(data, ncol)
+    if arr is None:  # a non-finite value (allowed or not) or a bad line: the validating reader decides
+        return None
+    for j, c in enumerate(header):
+        if c in _INT_ATOM_COLUMNS and not np.all(arr[:, j] == np.round(arr[:, j])):
+            return None
+    block = np.repeat(np.arange(len(spans)), [n for _, _, n in spans])
+    if "id" in header:
+        ids = arr[:, header.index("id")]
+        order = np.lexsort((ids, block))
+        if np.any((block[order][1:] == block[order][:-1]) & (ids[order][1:] == ids[order][:-1])):
+            return None  # an atom twice in one snapshot
+        arr, block = arr[order], block[order]
+    frame = _to_frame(arr, header, _INT_ATOM_COLUMNS)
+    frame["timestep"] = np.array([ts for ts, _, _ in spans], dtype=np.int64)[block]
     return frame
 
 

@@ -494,3 +494,64 @@ def test_module_does_not_import_campaign():
     names = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
     names |= {n.module or "" for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
     assert not any(x == "campaign" or x.startswith("campaign.") for x in names)
+
+
+def _corruptions(lines: list[str]) -> dict[str, list[str]]:
+    """Broken variants of a good dump, one fault each."""
+    second_atom = ATOM_LINES + 10
+
+    def edit(k, new):
+        out = list(lines)
+        out[k] = new
+        return out
+
+    return {
+        "truncated": lines[:-3],
+        "no final newline": lines[:-1] + [lines[-1].rstrip("\n")],
+        "a word": edit(second_atom, lines[second_atom].replace("0.000125", "abc", 1)),
+        "nan": edit(second_atom, lines[second_atom].replace("0.000125", "nan", 1)),
+        "short row": edit(second_atom, " ".join(lines[second_atom].split()[:-2]) + "\n"),
+        "long row": edit(second_atom, lines[second_atom].rstrip("\n") + " 1.0\n"),
+        "id twice": edit(second_atom, lines[second_atom - 1]),
+        "bad box": edit(ATOM_LINES + 5, "0.001 -0.001\n"),
+        "count too high": edit(ATOM_LINES + 3, "8\n"),
+        "fractional id": edit(second_atom, "2.5" + lines[second_atom][1:]),
+    }
+
+
+def test_read_dump_stacked_fast_path_refuses_every_fault_as_the_validating_reader_does(tmp_path):
+    """The stacked reader parses a well-formed file in one pass; any fault sends it to the validating
+    reader, so its error is the same one, at the same line, as read_dump gives."""
+    lines = _lines(ATOMS)
+
+    def outcome(reader, path):
+        try:
+            got = reader(path)
+        except DumpFormatError as err:
+            return "error", err.line, str(err)
+        frame = got if isinstance(got, pd.DataFrame) else pd.concat(
+            [s.atoms.assign(timestep=s.timestep) for s in got], ignore_index=True)
+        return "read", len(frame), frame.to_csv()
+
+    for name, broken in _corruptions(lines).items():
+        path = _write(tmp_path, broken, name.replace(" ", "_") + ".dump")
+        assert outcome(read_dump_stacked, path) == outcome(read_dump, path), name
+    assert outcome(read_dump, _write(tmp_path, _corruptions(lines)["a word"], "w.dump"))[0] == "error"
+    # NaN passes when asked for, through the validating reader; the values are the same as read_dump's
+    nan_path = _write(tmp_path, _corruptions(lines)["nan"], "nan_ok.dump")
+    stacked = read_dump_stacked(nan_path, allow_nan=True)
+    expected = pd.concat([s.atoms.assign(timestep=s.timestep) for s in read_dump(nan_path, allow_nan=True)],
+                         ignore_index=True)
+    pd.testing.assert_frame_equal(stacked, expected)
+
+
+def test_block_parser_takes_what_numpy_takes(tmp_path):
+    """The fast block parser and numpy's give the same numbers on the same lines."""
+    from analysis.dumps import _finite_numbers
+
+    rng = np.random.default_rng(0)
+    values = rng.normal(0, 1e-3, (50, 7))
+    lines = [" ".join(f"{v:.10g}" for v in row) + " \n" for row in values]
+    np.testing.assert_array_equal(_finite_numbers(lines, 7), np.loadtxt(lines, ndmin=2))
+    assert _finite_numbers(lines, 6) is None and _finite_numbers(lines[:1] + ["1 2\n"], 7) is None
+    assert _finite_numbers(["1 2 inf\n"], 3) is None and _finite_numbers([], 3) is None
