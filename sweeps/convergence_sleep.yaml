@@ -17,7 +17,7 @@ convergence:
     - {name: awake, settings: {bed.drop_time_factor: 2.0, bed.settle_timestep_fraction: 0.1}}
     - name: sleep
       settings: {bed.drop_time_factor: 2.0, bed.settle_timestep_fraction: 0.1,
-                 shortcuts.sleep_after_impact_s: [0.005, 0.01, 0.02]}
+                 shortcuts.sleep_after_impact_s: [0.001, 0.0025, 0.005, 0.01, 0.02]}
     - name: sleep_often
       settings: {bed.drop_time_factor: 2.0, bed.settle_timestep_fraction: 0.1,
                  shortcuts.sleep_after_impact_s: [0.005, 0.01], shortcuts.sleep_interval_s: 1.0e-3}

@@ -88,13 +88,14 @@ shortcuts:
   # as it does between any two runs whose sums differ in rounding.
   frozen_shell_diameters: 5
   flight: closed_form
-  # Grains at rest fall asleep 10 ms after the incident grain reaches the surface: then every 2.5 ms,
+  # Grains at rest fall asleep 5 ms after the incident grain reaches the surface: then every 2.5 ms,
   # each grain slower than 1e-3 m/s that touches another is frozen for the rest of the impact (woken
-  # for the step of each contact dump). 97.7% of ejections are over by then (2.6 ms after the impact at
-  # the median, 957 ejections of a whole campaign). Measured on 60 paired impacts (V_in 1, 5, 7 m/s; w 0 and 0.03; 10 points;
-  # sweeps/convergence_sleep.yaml): 3.5x cheaper per impact, e_r equal to 8 digits, N_ej +0.9 +- 1.0%,
-  # V_ej at launch -0.5 +- 0.6%, P -4.1 +- 7.0%; V_ej at t_end +3.4 +- 2.4% (a landing ejectum meets a
-  # rigid bed); the crater area, a thresholded connected stretch, scatters (-14.5 +- 23.2%).
-  sleep_after_impact_s: 0.01
+  # for the step of each contact dump). Half the ejections happen within 2.6 ms of the impact (957
+  # ejections of a whole campaign). Measured on 60 paired impacts (V_in 1, 5, 7 m/s; w 0 and 0.03; 10
+  # points; sweeps/convergence_sleep.yaml) against every grain integrated to t_end: 4.5x cheaper per
+  # impact, e_r equal to 8 digits, N_ej +0.5 +- 0.8%, V_ej at launch -0.1 +- 0.2%, P -3.6 +- 6.2%,
+  # excavated crater area -2.2 +- 3.2%; V_ej at t_end +2.0 +- 1.6% (a landing ejectum meets a rigid bed).
+  # From 1 ms the rebound changes (e_r +3.3 +- 4.6%, P unusable); from 2.5 ms N_ej moves (+1.6 +- 1.1%).
+  sleep_after_impact_s: 0.005
   sleep_speed_m_s: 1.0e-3
   sleep_interval_s: 2.5e-3
