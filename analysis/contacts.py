@@ -9,13 +9,19 @@ are included (delta < 0).
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pandas as pd
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
+
+from .dumps import LocalSnapshot, pair_gran_local_columns, read_dump, read_local_dump
+from .files import DUMP_SLEEPER_IDS, DUMP_SLEEPERS
 
 PAIR_KEYWORDS: tuple[str, ...] = ("pos", "id", "force", "force_normal", "force_tangential", "delta")
 """The keywords of the impact deck's pair/gran/local compute (templates/partials/contact.j2)."""
@@ -93,3 +99,36 @@ def network_stats(contacts: pd.DataFrame, length_m: float, target_x_m: float, wi
     out["tension_chain_mean_grains"] = float(np.mean([c.size for c in chains])) if chains else math.nan
     out["tension_chain_max_grains"] = int(max((c.size for c in chains), default=0))
     return out
+
+
+def with_sleepers(snapshots: list[LocalSnapshot], sleepers: LocalSnapshot, sleeper_ids: np.ndarray) -> list[LocalSnapshot]:
+    """Each contact snapshot after the grains fell asleep, completed with the contacts among them: those
+    leave the contact dumps when they fall asleep (frozen grains have no contacts among themselves) and
+    were written then, as they stood; frozen grains do not move, so they stand so at every later time.
+    The contacts among the grains frozen from the start are in neither. `sleepers` has id1 and id2; its
+    columns are the snapshots' in number and order."""
+    both = sleepers.entries.id1.isin(sleeper_ids) & sleepers.entries.id2.isin(sleeper_ids)
+    frozen = sleepers.entries[both.to_numpy()]
+    out = []
+    for snap in snapshots:
+        if snap.timestep > sleepers.timestep and len(frozen):
+            if frozen.shape[1] != snap.entries.shape[1]:
+                raise ValueError(f"the sleepers' contacts have {frozen.shape[1]} columns, the snapshot "
+                                 f"{snap.entries.shape[1]}")
+            extra = frozen.set_axis(snap.entries.columns, axis=1)
+            snap = dataclasses.replace(snap, entries=pd.concat([snap.entries, extra], ignore_index=True))
+        out.append(snap)
+    return out
+
+
+def read_contact_snapshots(pairs_path: Path | str, columns: Sequence[str] | None = None) -> list[LocalSnapshot]:
+    """The snapshots of a contact dump, completed with the sleepers' contacts when the run froze grains
+    at rest (dump.sleepers and dump.sleeperids beside it); otherwise the dump as it is."""
+    pairs_path = Path(pairs_path)
+    snaps = read_local_dump(pairs_path, columns)
+    sleepers, ids = pairs_path.with_name(DUMP_SLEEPERS), pairs_path.with_name(DUMP_SLEEPER_IDS)
+    if not snaps or not sleepers.exists():
+        return snaps
+    (frozen,) = read_local_dump(sleepers, pair_gran_local_columns(PAIR_KEYWORDS))  # what the deck writes
+    (who,) = read_dump(ids)
+    return with_sleepers(snaps, frozen, who.atoms.id.to_numpy())

@@ -19,7 +19,8 @@ from .convergence import TOLERANCE
 
 LABELS = {"e_r": "e_r", "n_ej": "N_ej", "v_ej_launch": "V_ej (launch)", "v_ej_all_left": "V_ej (all left)",
           "v_ej_t_end": "V_ej (t_end)", "energy_ratio": "P", "ke_end_j": "E_end", "crater_area_m2": "crater area",
-          "crater_excavated_area_m2": "excavated area"}
+          "crater_excavated_area_m2": "excavated area", "compression_total_n": "compression (sum)",
+          "tension_total_n": "tension (sum)", "tension_chain_mean_grains": "tension chain length"}
 
 
 def plot_convergence(table: pd.DataFrame, out_path: Path, group: str = "all") -> Path | None:

@@ -51,6 +51,11 @@ DUMP_FULL = "dump.full"
 DUMP_MOTION = "dump.motion"
 DUMP_INCIDENT = "dump.incident"
 DUMP_PAIRS = "dump.pairs"
+DUMP_SLEEPERS = "dump.sleepers"
+"""Every contact as it stood when the grains at rest fell asleep (shortcuts.sleep_after_impact_s): those
+among sleepers leave dump.pairs from then on (analysis.contacts.read_contact_snapshots adds them back)."""
+DUMP_SLEEPER_IDS = "dump.sleeperids"
+"""The ids of the grains frozen then (the frozen deep and far grains among them)."""
 
 BEDS = "beds"
 IMPACTS = "impacts"

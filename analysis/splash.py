@@ -49,7 +49,7 @@ import numpy as np
 import pandas as pd
 
 from .constants import G_M_S2
-from .contacts import PAIR_KEYWORDS, contact_frame, network_stats
+from .contacts import PAIR_KEYWORDS, contact_frame, network_stats, read_contact_snapshots
 from .definitions import definitions
 from .dumps import pair_gran_local_columns, read_dump, read_dump_stacked, read_local_dump
 from .files import DUMP_FULL, DUMP_INCIDENT, DUMP_MOTION, DUMP_PAIRS, read_statepoint
@@ -298,7 +298,7 @@ def contact_network_stats(run_dir: Path, length_m: float, target_x_m: float, win
     path = Path(run_dir) / DUMP_PAIRS
     if not path.exists():
         return {}
-    snaps = read_local_dump(path, columns=pair_gran_local_columns(PAIR_KEYWORDS))
+    snaps = read_contact_snapshots(path, columns=pair_gran_local_columns(PAIR_KEYWORDS))
     if not snaps:
         return {}
     return network_stats(contact_frame(to_plane(snaps[-1].entries, geometry), length_m), length_m, target_x_m, window_m)

@@ -44,7 +44,7 @@ FRACTIONS = (0.05, 0.1, 0.2, 0.25)
 PHASES = 10
 FAITHFUL = {"numerics.stiffness_policy": "paper", "numerics.timestep_fraction": 0.1,
             "shortcuts.frozen_depth_diameters": None, "shortcuts.frozen_distance_diameters": None,
-            "shortcuts.flight": "simulated"}
+            "shortcuts.flight": "simulated", "shortcuts.sleep_after_impact_s": None}
 """The faithful rung's settings over dun2022's (sweeps/convergence.yaml names the same rung)."""
 
 

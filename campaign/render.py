@@ -233,7 +233,7 @@ def impact_context(run: ImpactRun) -> dict[str, Any]:
         "impact": {"steps": steps, "box_margin_m": 2 * dmean, "bed_length_m": length,
                    **frozen_context(point, target_x, length),
                    "flight": flight_context(point, num, ctx["capillary"]),
-                   "sleep": sleep_context(point, num.timestep_s, launch.flight_time_s, steps, output["pair_every"])},
+                   "sleep": sleep_context(point, num.timestep_s, launch.flight_time_s, steps)},
         "output": output,
     })
     ctx["derived"] = {"target_x_m": target_x, "launch": {k: v for k, v in launch.__dict__.items() if k != "z_m"},
@@ -292,47 +292,18 @@ def trim_context(point: dict[str, Any], target_x_m: float, length_m: float) -> d
     return {"shell_m": shell * dmean, "deep_m": deep, "kept_x_m": kept_x}
 
 
-def sleep_context(point: dict[str, Any], timestep_s: float, flight_time_s: float, end_step: int,
-                  pair_every: int | None) -> dict[str, Any] | None:
-    """When the deck puts the grains at rest to sleep and when it wakes them; None when none sleep.
-
-    Steps count from the launch (the deck's reset_timestep), so the first look is `sleep_after_impact_s`
+def sleep_context(point: dict[str, Any], timestep_s: float, flight_time_s: float,
+                  end_step: int) -> dict[str, Any] | None:
+    """The step on which the grains at rest fall asleep; None when none sleep (also when that is past
+    the end). Steps count from the launch (the deck's reset_timestep), so it is `sleep_after_impact_s`
     after the exact flight time to the surface, whatever step the closed-form flight starts on."""
-    sc = point["shortcuts"]
-    after = sc.get("sleep_after_impact_s")
+    after = point["shortcuts"].get("sleep_after_impact_s")
     if after is None:
         return None
-    first = steps_for(flight_time_s + after, timestep_s)
-    every = max(1, steps_for(sc["sleep_interval_s"], timestep_s))
-    return {"speed_m_s": sc["sleep_speed_m_s"], "after_impact_s": after, "interval_s": sc["sleep_interval_s"],
-            "schedule": sleep_schedule(first, every, end_step, pair_every)}
-
-
-def sleep_schedule(first_step: int, every_steps: int, end_step: int, pair_every: int | None) -> list[dict[str, Any]]:
-    """The deck's runs once grains sleep: each run ends on `step` and is followed by `then` (sleep:
-    freeze the grains at rest into `group`, keeping those of `previous` asleep; wake: every sleeper
-    integrated again, for the one step up to a contact dump, whose forces then include theirs).
-
-    Frozen grains have no contacts among themselves, so a contact dump needs them awake; a step is too
-    short for a pile to move, and the sleepers fall asleep again on the dump's step."""
-    if first_step >= end_step:
-        return [{"step": end_step, "then": None}]
-    looks = set(range(first_step, end_step, every_steps))
-    dumps = set() if not pair_every else {s for s in range(0, end_step + 1, pair_every) if s > first_step}
-    wakes = {s - 1 for s in dumps}
-    ops, previous, n = [], None, 0
-    for step in sorted(looks | dumps | wakes | {end_step}):
-        if step == end_step:
-            ops.append({"step": step, "then": None})
-            break
-        if step in wakes:
-            ops.append({"step": step, "then": "wake", "group": previous})
-            continue
-        group = f"sleep{n % 2}"
-        ops.append({"step": step, "then": "sleep", "group": group, "awake": f"awake{n % 2}",
-                    "previous": previous})
-        previous, n = group, n + 1
-    return ops
+    step = steps_for(flight_time_s + after, timestep_s)
+    if step >= end_step:
+        return None
+    return {"speed_m_s": point["shortcuts"]["sleep_speed_m_s"], "after_impact_s": after, "step": step}
 
 
 FLIGHT_CLEARANCE_DIAMETERS = 0.5

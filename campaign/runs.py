@@ -31,6 +31,8 @@ from analysis.files import (
     DUMP_INCIDENT,
     DUMP_MOTION,
     DUMP_PAIRS,
+    DUMP_SLEEPER_IDS,
+    DUMP_SLEEPERS,
     LOG,
     SPLASH,
     STATEPOINT,
@@ -154,7 +156,8 @@ class ImpactRun:
     case_identity: dict[str, Any]
     kind: ClassVar[str] = "impact"
     deck: ClassVar[str] = "in.impact"
-    outputs: ClassVar[tuple[str, ...]] = (DUMP_FULL, DUMP_MOTION, DUMP_INCIDENT, DUMP_PAIRS)
+    outputs: ClassVar[tuple[str, ...]] = (DUMP_FULL, DUMP_MOTION, DUMP_INCIDENT, DUMP_PAIRS, DUMP_SLEEPERS,
+                                          DUMP_SLEEPER_IDS)
 
     @property
     def incident_velocity(self) -> float:

@@ -335,17 +335,15 @@ class Shortcuts(Section):
     )
     sleep_after_impact_s: axis(Num, gt=0, le=1) | None = Field(
         None,
-        description="seconds after the incident grain reaches the surface (its exact flight time) from "
-        "which grains at rest fall asleep: at that time and then every `sleep_interval_s`, every grain "
-        "slower than `sleep_speed_m_s` that touches another is frozen for the rest of the impact (not "
-        "integrated, no contacts with other frozen grains; what is still moving touches it as a rigid "
-        "grain). Sleepers are woken for the one step of each contact dump, so its forces are complete. "
-        "The splash is over by then; the rest of t_end only lets it land. null: no grain sleeps",
+        description="seconds after the incident grain reaches the surface (its exact flight time) at which "
+        "the grains at rest fall asleep: every grain slower than `sleep_speed_m_s` that touches another is "
+        "frozen for the rest of the impact (not integrated, no contacts with other frozen grains; what still "
+        "moves meets it as a rigid grain). The contacts it freezes are written first (dump.sleepers, with the "
+        "sleepers' ids in dump.sleeperids), and the analysis adds them to every later contact snapshot: frozen "
+        "grains do not move. The splash is over by then; the rest of t_end only lets it land. null: none sleep",
     )
     sleep_speed_m_s: axis(Num, gt=0, le=1) = Field(
         1.0e-3, description="speed (m/s) below which a grain in contact counts as at rest and falls asleep")
-    sleep_interval_s: axis(Num, gt=0, le=1) = Field(
-        2.5e-3, description="seconds between two looks for grains at rest once sleeping has begun")
 
 
 RUNG_PHYSICAL_AXES = ("impact.incident_velocity_m_s", "liquid.moisture", "impact.repeats")

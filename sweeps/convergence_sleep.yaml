@@ -1,7 +1,7 @@
 # Grains at rest fall asleep once the splash is over (shortcuts.sleep_after_impact_s): is the splash
 # the same? The same impacts (the dun2022 t_c/10 beds of sweeps/convergence_beds.yaml, the same impact
-# points) with every grain integrated to t_end, and with sleepers from 5, 10 or 20 ms after the impact,
-# looked for every 2.5 ms or every 1 ms:
+# points) with every grain integrated to t_end, and with the grains at rest frozen 5 or 10 ms after the
+# impact (one look; the README also gives the ladder of the earlier, repeated looks):
 #   campaign converge sweeps/convergence_sleep.yaml --workspace runs/convergence_beds -j 2
 # The workspace is that of convergence_beds.yaml, so its beds and its default impacts are reused.
 extends: convergence_beds.yaml
@@ -17,7 +17,4 @@ convergence:
     - {name: awake, settings: {bed.drop_time_factor: 2.0, bed.settle_timestep_fraction: 0.1}}
     - name: sleep
       settings: {bed.drop_time_factor: 2.0, bed.settle_timestep_fraction: 0.1,
-                 shortcuts.sleep_after_impact_s: [0.001, 0.0025, 0.005, 0.01, 0.02]}
-    - name: sleep_often
-      settings: {bed.drop_time_factor: 2.0, bed.settle_timestep_fraction: 0.1,
-                 shortcuts.sleep_after_impact_s: [0.005, 0.01], shortcuts.sleep_interval_s: 1.0e-3}
+                 shortcuts.sleep_after_impact_s: [0.005, 0.01, 0.02]}

@@ -88,14 +88,14 @@ shortcuts:
   # as it does between any two runs whose sums differ in rounding.
   frozen_shell_diameters: 5
   flight: closed_form
-  # Grains at rest fall asleep 5 ms after the incident grain reaches the surface: then every 2.5 ms,
-  # each grain slower than 1e-3 m/s that touches another is frozen for the rest of the impact (woken
-  # for the step of each contact dump). Half the ejections happen within 2.6 ms of the impact (957
-  # ejections of a whole campaign). Measured on 60 paired impacts (V_in 1, 5, 7 m/s; w 0 and 0.03; 10
-  # points; sweeps/convergence_sleep.yaml) against every grain integrated to t_end: 4.5x cheaper per
-  # impact, e_r equal to 8 digits, N_ej +0.5 +- 0.8%, V_ej at launch -0.1 +- 0.2%, P -3.6 +- 6.2%,
-  # excavated crater area -2.2 +- 3.2%; V_ej at t_end +2.0 +- 1.6% (a landing ejectum meets a rigid bed).
-  # From 1 ms the rebound changes (e_r +3.3 +- 4.6%, P unusable); from 2.5 ms N_ej moves (+1.6 +- 1.1%).
-  sleep_after_impact_s: 0.005
+  # Grains at rest fall asleep 10 ms after the incident grain reaches the surface: each grain slower than
+  # 1e-3 m/s that touches another is frozen for the rest of the impact; the contacts it freezes are
+  # written first and added back to the later contact snapshots. 97.7% of the ejections of a whole
+  # campaign happen within 10 ms of the impact. Measured on 60 paired impacts against every grain
+  # integrated to t_end (V_in 1, 5, 7 m/s; w 0 and 0.03; 10 points; sweeps/convergence_sleep.yaml;
+  # README "Sleeping grains"): 2.9x cheaper per impact; e_r identical, N_ej +0.3 +- 0.9%, every V_ej
+  # reading and the excavated crater area within +-2.3%, the wet force network within +-3%. Not kept:
+  # the dry bed still rings at 10 ms, and freezing keeps its transient contact forces, so a dry bed's
+  # compression at t_end is +218 +- 122% (20 ms: +93 +- 83%); set null to read dry contact forces.
+  sleep_after_impact_s: 0.01
   sleep_speed_m_s: 1.0e-3
-  sleep_interval_s: 2.5e-3

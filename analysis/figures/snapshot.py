@@ -30,7 +30,7 @@ from matplotlib.collections import EllipseCollection, LineCollection
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-from ..contacts import PAIR_KEYWORDS, contact_frame
+from ..contacts import PAIR_KEYWORDS, contact_frame, read_contact_snapshots
 from ..dumps import Snapshot, pair_gran_local_columns, read_dump, read_local_dump
 from ..files import DUMP_FULL, DUMP_PAIRS, read_statepoint
 from ..plane import box_to_plane, geometry_of, to_plane
@@ -301,7 +301,7 @@ def load_contacts(pairs_path: Path | str, time_s: float | None, timestep_s: floa
     pairs_path = Path(pairs_path)
     if not pairs_path.exists():
         return None
-    snaps = read_local_dump(pairs_path, columns)
+    snaps = read_contact_snapshots(pairs_path, columns)
     if not snaps:
         return None
     snap = snaps[_nearest([s.timestep * timestep_s for s in snaps], time_s)]
