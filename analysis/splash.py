@@ -51,7 +51,7 @@ import pandas as pd
 from .constants import G_M_S2
 from .contacts import PAIR_KEYWORDS, contact_frame, network_stats, read_contact_snapshots
 from .definitions import definitions
-from .dumps import pair_gran_local_columns, read_dump, read_dump_stacked, read_local_dump
+from .dumps import pair_gran_local_columns, read_dump, read_dump_stacked
 from .files import DUMP_FULL, DUMP_INCIDENT, DUMP_MOTION, DUMP_PAIRS, read_statepoint
 from .plane import geometry_of, to_plane
 from .surface import SurfaceProfile, surface_profile

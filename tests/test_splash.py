@@ -13,8 +13,8 @@ from analysis.splash import (
     G_M_S2,
     crater,
     ejecta_table,
-    excavated_area_m2,
     ejection_summary,
+    excavated_area_m2,
     incident_stats,
     kinetic_energy_j,
 )

@@ -31,7 +31,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from ..contacts import PAIR_KEYWORDS, contact_frame, read_contact_snapshots
-from ..dumps import Snapshot, pair_gran_local_columns, read_dump, read_local_dump
+from ..dumps import Snapshot, pair_gran_local_columns, read_dump
 from ..files import DUMP_FULL, DUMP_PAIRS, read_statepoint
 from ..plane import box_to_plane, geometry_of, to_plane
 from .style import COMPRESSION_COLOUR, TENSION_COLOUR, fmt_ms, fmt_w, message_axes, new_figure, save, styled
