@@ -115,11 +115,12 @@ def polyfit_estimate(x: np.ndarray, y: np.ndarray, degree: int, coefficient: int
     labels = np.asarray(points)[keep]
     groups = pd.unique(labels)
     g = groups.size
-    if g < 2:
+    if g < degree + 2:  # fewer points than a fit on points needs: no interval
         return Estimate(c, math.nan, math.nan, n, g)
     scores = np.array([design[labels == k].T @ resid[labels == k] for k in groups])
     cov = (g / (g - 1)) * ((n - 1) / dof) * bread @ (scores.T @ scores) @ bread  # CR1
-    half = t_quantile_95(g) * math.sqrt(cov[coefficient, coefficient])  # t with g - 1 degrees of freedom
+    var = max(float(cov[coefficient, coefficient]), 0.0)  # >= 0 but for rounding
+    half = t_quantile_95(g) * math.sqrt(var)  # t with g - 1 degrees of freedom
     return Estimate(c, c - half, c + half, n, g)
 
 

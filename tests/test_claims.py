@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -167,3 +169,14 @@ def test_reproduction_page_says_what_points_an_interval_is_over():
                      "verdict": REPRODUCED, "why": ""})
     assert claim_cell(row, "-").startswith("0.550 [0.500, 0.600] n=70 on 10 points")
     assert "points" not in claim_cell(row.drop("n_points"), "-")  # a claims.csv from before the points
+
+
+def test_fits_on_too_few_points_give_no_interval_and_no_error():
+    """A damaged or tiny campaign: a fit over impacts on one or two points has no cluster interval."""
+    x = np.array([1.0, 2.0, 3.0, 1.0, 2.0, 3.0])
+    y = np.array([0.5, 0.6, 0.7, 0.55, 0.61, 0.72])
+    for points in (np.zeros(6), np.array([0, 0, 0, 1, 1, 1])):
+        est = polyfit_estimate(x, y, 2, 2, points)
+        assert math.isfinite(est.value) and not est.estimable
+    exact = polyfit_estimate(x[:3], np.array([0.5, 0.6, 0.7]), 1, 1, np.array([0, 1, 2]))
+    assert exact.value == pytest.approx(0.1) and exact.low <= 0.1 <= exact.high  # no residual: zero width
