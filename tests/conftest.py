@@ -73,6 +73,26 @@ def smoke_campaign(tmp_path_factory):
     return ws, done
 
 
+def run_single_impact(sweep: dict, tmp_path: Path, timeout_s: float = 600) -> Path:
+    """Run a one-impact sweep (a dict) through the CLI in a workspace under tmp_path; every run must end
+    done. Returns that impact's folder."""
+    import json
+    import sys
+
+    import yaml
+
+    path = tmp_path / f"{sweep['name']}.yaml"
+    path.write_text(yaml.safe_dump(sweep))
+    ws = tmp_path / "ws"
+    done = subprocess.run([sys.executable, "-m", "campaign.cli", "run", str(path), "--workspace", str(ws), "-j", "1"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=timeout_s)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    states = {p.parent.name: json.loads(p.read_text()) for p in ws.glob("*/*/status.json")}
+    assert states and all(s["state"] == "done" for s in states.values()), states
+    (run_dir,) = list((ws / "impacts").iterdir())
+    return run_dir
+
+
 @pytest.fixture
 def sweep_dict():
     """A small valid sweep as a dict, to break in tests."""

@@ -6,8 +6,6 @@ from __future__ import annotations
 
 import copy
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -20,7 +18,7 @@ from campaign.plan import make_plan
 from campaign.render import frozen_context, impact_context, render, trim_context
 from campaign.spec import parse_sweep
 
-from .conftest import ROOT, SWEEPS
+from .conftest import SWEEPS, run_single_impact
 
 
 def _point(sweep_dict, **shortcuts):
@@ -86,14 +84,7 @@ def test_the_binary_deletes_exactly_the_unreachable_frozen_grains(tmp_path):
     depth, distance, shell = 2.0, 4.0, 1.0
     sweep["shortcuts"] = {"frozen_depth_diameters": depth, "frozen_distance_diameters": distance,
                           "frozen_shell_diameters": shell}
-    path = tmp_path / "shell.yaml"
-    path.write_text(yaml.safe_dump(sweep))
-    ws = tmp_path / "ws"
-    done = subprocess.run([sys.executable, "-m", "campaign.cli", "run", str(path), "--workspace", str(ws), "-j", "1"],
-                          cwd=ROOT, capture_output=True, text=True, timeout=600)
-    assert done.returncode == 0, done.stderr
-    (run_dir,) = list((ws / "impacts").iterdir())
-    assert json.loads((run_dir / "status.json").read_text())["state"] == "done"
+    run_dir = run_single_impact(sweep, tmp_path)
     sp = json.loads((run_dir / "statepoint.json").read_text())
     assert sp["shortcuts"]["frozen_shell_diameters"] == shell
     d, length, target = (sp["point"]["grains"]["diameter_mean_m"], sp["derived"]["bed_length_m"],

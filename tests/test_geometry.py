@@ -67,30 +67,18 @@ def test_disk_frames_are_read_in_the_monolayer_axes():
 def test_a_wet_disk_bed_relaxed_from_the_dry_one_keeps_disk_masses(tmp_path, sweep_dict):
     """In 2D, write_data stores mass/(4/3 pi r^3) and read_data takes density x pi r^2: without the
     deck's reset every relaxed disk weighed 3/(4r) times too much (~4000x) and the wet beds never settled."""
-    import json
-    import subprocess
-    import sys
 
     import numpy as np
-    import yaml
 
     from analysis.dumps import read_dump
 
-    from .conftest import ROOT
+    from .conftest import run_single_impact
 
     data = disks(sweep_dict)
     data["name"] = "smoke_disks_wet"
     data["impact"].update(incident_velocity_m_s=[2.0])
     data["liquid"] = {"moisture": [0.03]}
-    path = tmp_path / "disks.yaml"
-    path.write_text(yaml.safe_dump(data))
-    ws = tmp_path / "ws"
-    done = subprocess.run([sys.executable, "-m", "campaign.cli", "run", str(path), "--workspace", str(ws), "-j", "1"],
-                          cwd=ROOT, capture_output=True, text=True, timeout=900)
-    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
-    states = {p.parent.name: json.loads(p.read_text())["state"] for p in ws.glob("*/*/status.json")}
-    assert states and set(states.values()) == {"done"}, states
-    (run_dir,) = list((ws / "impacts").iterdir())
+    run_dir = run_single_impact(data, tmp_path, timeout_s=900)
     atoms = read_dump(run_dir / "dump.full")[0].atoms
     expected = 2650.0 * np.pi * atoms.radius.to_numpy() ** 2  # kg per metre of thickness
     np.testing.assert_allclose(atoms["mass"].to_numpy(), expected, rtol=1e-6)

@@ -8,8 +8,6 @@ from __future__ import annotations
 
 import copy
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pandas as pd
@@ -23,7 +21,7 @@ from campaign.plan import make_plan
 from campaign.render import impact_context, render
 from campaign.spec import parse_sweep
 
-from .conftest import ROOT, SWEEPS
+from .conftest import SWEEPS, run_single_impact
 
 
 def _impact(sweep_dict, **shortcuts):
@@ -85,15 +83,7 @@ def test_the_binary_freezes_sleepers_and_the_analysis_keeps_their_contacts(tmp_p
     sweep["liquid"] = {"moisture": [0.03]}  # bridges between grains apart must survive the freezing
     sweep["output"]["full_dump_interval_s"] = 1.0e-3  # frames enough after the look
     sweep["shortcuts"] = {"sleep_after_impact_s": [0.003], "sleep_speed_m_s": 0.02}
-    path = tmp_path / "sleep.yaml"
-    path.write_text(yaml.safe_dump(sweep))
-    ws = tmp_path / "ws"
-    done = subprocess.run([sys.executable, "-m", "campaign.cli", "run", str(path), "--workspace", str(ws), "-j", "1"],
-                          cwd=ROOT, capture_output=True, text=True, timeout=600)
-    assert done.returncode == 0, done.stderr
-    (run_dir,) = list((ws / "impacts").iterdir())
-    status = json.loads((run_dir / "status.json").read_text())
-    assert status["state"] == "done", status
+    run_dir = run_single_impact(sweep, tmp_path)
     (ids,) = read_dump(run_dir / "dump.sleeperids")
     sleepers = ids.atoms.id.to_numpy()
     assert len(sleepers) >= 10
