@@ -55,6 +55,7 @@ from .dumps import pair_gran_local_columns, read_dump, read_dump_stacked
 from .files import DUMP_FULL, DUMP_INCIDENT, DUMP_MOTION, DUMP_PAIRS, read_statepoint
 from .plane import geometry_of, to_plane
 from .surface import SurfaceProfile, surface_profile
+from .version import analysis_code_hash
 
 DEPARTURE_TOLERANCE = 0.01
 """Relative velocity change that marks the incident grain's first contact."""
@@ -274,6 +275,7 @@ def analyse_impact(run_dir: Path, analysis: dict[str, Any] | None = None) -> dic
     after = surface_after(last, fine_before, inc_id, h_lift)
     result: dict[str, Any] = {
         "analysis": an,
+        "analysis_code": analysis_code_hash(),
         **inc,
         **ejection_summary(ejecta, an["ejection_speed_definition"]),
         "energy_ratio": (m_in * v_in**2) / (2.0 * ke_end) if ke_end > 0 else math.inf,

@@ -9,7 +9,7 @@ import subprocess
 
 from .errors import BinaryMissing
 
-__all__ = ["BinaryMissing", "liggghts_path", "stdbuf_prefix", "version_banner"]
+__all__ = ["BinaryMissing", "child_environment", "liggghts_path", "stdbuf_prefix", "version_banner"]
 
 INSTALL_HINT = (
     "install it with: sudo apt-get install -y --no-install-recommends liggghts "
@@ -34,6 +34,17 @@ def stdbuf_prefix() -> list[str]:
     """LIGGGHTS loses its ERROR lines when stdout is a pipe or file unless it is line-buffered."""
     stdbuf = shutil.which("stdbuf")
     return [stdbuf, "-oL", "-eL"] if stdbuf else []
+
+
+SINGLETON_MPI = {"OMPI_MCA_ess_singleton_isolated": "1"}
+"""The Debian binary is linked to Open MPI: started without mpirun, it spawns an `orted` daemon first,
+0.5 s of wall per run with the cores idle (0.35 s isolated, Open MPI 4.1 here). A one-process run
+needs no daemon; a user's own setting of the variable wins."""
+
+
+def child_environment() -> dict[str, str]:
+    """The environment one LIGGGHTS process of a campaign starts with."""
+    return {**SINGLETON_MPI, **os.environ}
 
 
 @functools.lru_cache(maxsize=4)

@@ -59,6 +59,9 @@ def _parser() -> argparse.ArgumentParser:
     report = with_sweep("report", "re-analyse finished runs and rebuild the tables and figures, without LIGGGHTS")
     report.add_argument("--tables-only", action="store_true",
                         help="rebuild the tables from the stored splash.json files, without re-reading dumps")
+    report.add_argument("--reanalyse-all", action="store_true",
+                        help="re-read every finished impact's dumps (default: only those whose splash.json is "
+                        "missing, or was made with other analysis definitions or another version of the analysis code)")
     report.add_argument("--case", default=None,
                         help="run id (or case id) drawn in Figures 4-6 (default: V_in nearest 5 m/s, wettest)")
     report.add_argument("--time", type=_time_after_launch, default=None,

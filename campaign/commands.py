@@ -294,15 +294,18 @@ def cmd_status(plan: Plan, root: Path, args: argparse.Namespace) -> int:
 
 def reanalyse(plan: Plan, ws: Workspace, only_changed: bool = False) -> list[str]:
     """Re-read finished impacts' dumps under the sweep's current analysis definitions (all of them, or
-    only those whose splash.json was made with other definitions)."""
+    only those whose splash.json is missing, or was made with other definitions or analysis code)."""
     from analysis.splash import analyse_impact
+    from analysis.version import analysis_code_hash
 
     problems = []
     for run in plan.impacts:
         run_dir = run.folder(ws)
         if not is_done(ws, run):
             continue
-        if only_changed and (read_json(run_dir / SPLASH) or {}).get("analysis") == run.point["analysis"]:
+        made = read_json(run_dir / SPLASH) or {}
+        if (only_changed and made.get("analysis") == run.point["analysis"]
+                and made.get("analysis_code") == analysis_code_hash()):
             continue
         try:
             atomic_write_json(run_dir / SPLASH, analyse_impact(run_dir, run.point["analysis"]))
@@ -329,7 +332,7 @@ def cmd_report(plan: Plan, root: Path, args: argparse.Namespace) -> int:
 
 def _report(plan: Plan, ws: Workspace, args: argparse.Namespace) -> int:
     if not args.tables_only:
-        for line in reanalyse(plan, ws):
+        for line in reanalyse(plan, ws, only_changed=not args.reanalyse_all):
             print(f"campaign: could not re-analyse {line}", file=sys.stderr)
     tables = build_tables(plan, ws)
     n_done = len(tables["runs"])

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import ctypes
 import os
+import select
 import signal
 import subprocess
 import sys
@@ -17,7 +18,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from .binary import liggghts_path, stdbuf_prefix
+from .binary import child_environment, liggghts_path, stdbuf_prefix
 from .errors import Interrupted
 
 _PR_SET_PDEATHSIG = 1
@@ -86,7 +87,7 @@ def run_liggghts(run_dir: Path, deck: str, log: str = "log.liggghts") -> Process
         with _LIVE_LOCK:
             if _STOPPING.is_set():
                 raise Interrupted("the campaign was interrupted before this run started")
-            proc = subprocess.Popen(cmd, cwd=run_dir, stdout=out, stderr=subprocess.STDOUT,
+            proc = subprocess.Popen(cmd, cwd=run_dir, stdout=out, stderr=subprocess.STDOUT, env=child_environment(),
                                     stdin=subprocess.DEVNULL, preexec_fn=_die_with_parent, start_new_session=True)
             _LIVE.add(proc)
         try:
@@ -116,20 +117,44 @@ def _peak_memory_mb(pid: int) -> float | None:
     return None
 
 
+def _exit_waiter(pid: int):
+    """A function that waits up to `timeout` seconds for the child to exit and says whether it has.
+
+    It returns as soon as the child exits (a pidfd polled with the timeout), so no core idles between
+    one run's end and the next run's start; where pidfds are missing (Linux before 5.3), it sleeps the
+    timeout and then looks.
+    """
+    try:
+        fd = os.pidfd_open(pid)
+    except (AttributeError, OSError):
+        def sleep_then_look(timeout: float) -> bool:
+            if os.waitid(os.P_PID, pid, os.WEXITED | os.WNOWAIT | os.WNOHANG) is not None:
+                return True
+            time.sleep(timeout)
+            return os.waitid(os.P_PID, pid, os.WEXITED | os.WNOWAIT | os.WNOHANG) is not None
+        return sleep_then_look, None
+    poller = select.poll()
+    poller.register(fd, select.POLLIN)
+    return (lambda timeout: bool(poller.poll(timeout * 1000.0))), fd
+
+
 def _wait_with_usage(proc: subprocess.Popen) -> tuple[os.struct_rusage | None, float | None]:
     """Wait for the child, sampling its peak memory, and reap it with its CPU time.
 
-    The child is waited for without reaping (WNOWAIT) first, so that kill_running, which only signals
-    processes still in _LIVE, can never signal a reaped (and possibly reused) pid.
+    The child is waited for without reaping first (a pidfd, or WNOWAIT), so that kill_running, which
+    only signals processes still in _LIVE, can never signal a reaped (and possibly reused) pid. The
+    memory samples thin out over a long run (every second at most), but the wait ends on the exit.
     """
     peak: float | None = None
     pause = 0.02
+    exited, fd = _exit_waiter(proc.pid)
     try:
-        while os.waitid(os.P_PID, proc.pid, os.WEXITED | os.WNOWAIT | os.WNOHANG) is None:
+        while True:
             sample = _peak_memory_mb(proc.pid)
             if sample is not None:
                 peak = max(peak or 0.0, sample)
-            time.sleep(pause)
+            if exited(pause):
+                break
             pause = min(1.0, pause * 1.5)
         with _LIVE_LOCK:
             _LIVE.discard(proc)
@@ -139,3 +164,6 @@ def _wait_with_usage(proc: subprocess.Popen) -> tuple[os.struct_rusage | None, f
     except ChildProcessError:  # reaped elsewhere (Popen's own poll): no usage to report
         proc.wait()
         return None, peak
+    finally:
+        if fd is not None:
+            os.close(fd)

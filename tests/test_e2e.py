@@ -92,6 +92,30 @@ def test_status_and_report_without_liggghts(smoke_ws):
     assert "from 4 finished impacts" in report.stdout
 
 
+def test_report_rereads_only_the_dumps_of_stale_splash_files(smoke_ws):
+    """A report right after a campaign re-reads nothing; a splash.json made by other analysis code is
+    made again from the dumps; --reanalyse-all re-reads every impact."""
+    ws, _ = smoke_ws
+    splashes = sorted((ws / "impacts").glob("*/splash.json"))
+    stale, rest = splashes[0], splashes[1:]
+    made = json.loads(stale.read_text())
+    wrong = {**made, "analysis_code": "0" * 16, "e_r": -1.0}
+    stale.write_text(json.dumps(wrong))
+    untouched = {p: p.stat().st_mtime_ns for p in rest}
+    try:
+        report = campaign("report", str(SWEEPS / "smoke.yaml"), "--workspace", str(ws))
+        assert report.returncode == 0, report.stderr
+        again = json.loads(stale.read_text())
+        assert again["analysis_code"] == made["analysis_code"] and again["e_r"] == made["e_r"]
+        assert {p: p.stat().st_mtime_ns for p in rest} == untouched
+        everything = campaign("report", str(SWEEPS / "smoke.yaml"), "--workspace", str(ws), "--reanalyse-all")
+        assert everything.returncode == 0, everything.stderr
+        assert all(p.stat().st_mtime_ns != untouched[p] for p in rest)
+    finally:
+        if json.loads(stale.read_text()).get("e_r") == -1.0:
+            stale.write_text(json.dumps(made))
+
+
 def _slow_sweep(tmp_path: Path) -> Path:
     data = read_yaml((SWEEPS / "smoke.yaml").read_text())
     data["impact"]["repeats"] = 3

@@ -1,0 +1,49 @@
+"""Waiting for one LIGGGHTS process and the environment it starts with (campaign/process.py, binary.py).
+
+Pure parts, with a shell for a child: the wait must reap the child with its own exit code and CPU time,
+by the pidfd and by the fallback for kernels without one; no timing is asserted.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+
+import pytest
+
+from campaign import binary, process
+
+
+@pytest.fixture(params=["pidfd", "fallback"])
+def waiter(request, monkeypatch):
+    if request.param == "fallback":
+        def no_pidfd(pid):
+            raise OSError("no pidfd here")
+        monkeypatch.setattr(os, "pidfd_open", no_pidfd)
+    return request.param
+
+
+@pytest.mark.parametrize("code", [0, 3])
+def test_the_wait_reaps_the_child_with_its_exit_code_and_cpu_time(waiter, code):
+    proc = subprocess.Popen(["sh", "-c", f"i=0; while [ $i -lt 20000 ]; do i=$((i+1)); done; exit {code}"])
+    usage, peak_mb = process._wait_with_usage(proc)
+    assert proc.returncode == code
+    assert usage is not None and usage.ru_utime + usage.ru_stime > 0
+    assert peak_mb is None or peak_mb > 0
+    with pytest.raises(ChildProcessError):  # reaped: nothing left to wait for
+        os.waitpid(proc.pid, 0)
+
+
+def test_a_killed_child_reports_its_signal(waiter):
+    proc = subprocess.Popen(["sh", "-c", "kill -9 $$"])
+    process._wait_with_usage(proc)
+    assert proc.returncode == -9
+
+
+def test_the_child_starts_without_an_mpi_daemon_unless_the_user_says_otherwise(monkeypatch):
+    monkeypatch.delenv("OMPI_MCA_ess_singleton_isolated", raising=False)
+    assert binary.child_environment()["OMPI_MCA_ess_singleton_isolated"] == "1"
+    monkeypatch.setenv("OMPI_MCA_ess_singleton_isolated", "0")
+    assert binary.child_environment()["OMPI_MCA_ess_singleton_isolated"] == "0"
+    monkeypatch.setenv("CAMPAIGN_TEST_MARKER", "kept")
+    assert binary.child_environment()["CAMPAIGN_TEST_MARKER"] == "kept"
