@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from . import physics
+from .bedgen import loose_packing_height_m
 
 
 @dataclass(frozen=True)
@@ -156,6 +157,27 @@ MAX_OVERLAP_AT_IMPACT = 0.25
 for the contact to mean anything (grains pass through a quarter of each other)."""
 
 
+def _settle_spring_problems(point: dict[str, Any]) -> list[str]:
+    """A base bed's own spring (bed.settle_characteristic_velocity_m_s) must hold the drop's landings."""
+    b, g, m = point["bed"], point["grains"], point["material"]
+    v_settle = b.get("settle_characteristic_velocity_m_s")
+    if v_settle is None:
+        return []
+    if b.get("settle_youngs_modulus_pa") is None:
+        return ["bed.settle_characteristic_velocity_m_s: only a soft-settled bed has a spring of its own; set "
+                "bed.settle_youngs_modulus_pa too, or null this (a bed dropped at the impact's E keeps its spring)"]
+    landing = math.sqrt(2.0 * physics.G_M_S2 * loose_packing_height_m(point))
+    dmin = g["diameter_mean_m"] - g["truncation_sigma"] * g["diameter_std_m"]
+    pair = physics.Pair(dmin / 2, dmin / 2, g["density_kg_m3"], geometry(point))
+    overlap = physics.max_overlap_m(pair, b["settle_youngs_modulus_pa"], m["poissons_ratio"], v_settle,
+                                    landing) / g["diameter_mean_m"]
+    if overlap > MAX_OVERLAP_AT_IMPACT:
+        return [f"bed.settle_characteristic_velocity_m_s: {v_settle:g} m/s makes the base bed's spring so soft that "
+                f"grains landing at {landing:.2g} m/s (a free fall from the loose packing's top) would overlap by "
+                f"{overlap:.2f} <d> (more than {MAX_OVERLAP_AT_IMPACT:g}); raise it to at least the landing speed"]
+    return []
+
+
 def _geometry_problems(point: dict[str, Any]) -> list[str]:
     """Settings that pass field by field but make a run that cannot work, said before anything runs."""
     g, imp, b, out, an = (point[k] for k in ("grains", "impact", "bed", "output", "analysis"))
@@ -173,6 +195,7 @@ def _geometry_problems(point: dict[str, Any]) -> list[str]:
             f"numerics: at V_in = {imp['incident_velocity_m_s']:g} m/s the incident grain would overlap a mean "
             f"grain by {overlap:.2f} <d> (more than {MAX_OVERLAP_AT_IMPACT:g}); raise the stiffness "
             "(max_overlap_fraction, reduced_youngs_modulus_pa) or characteristic_velocity_m_s")
+    problems += _settle_spring_problems(point)
     if imp["launch_height_diameters"] * dmean <= imp["incident_diameter_m"] / 2 + num.diameter_max_m / 2:
         problems.append("impact.launch_height_diameters: the incident grain would start inside the bed's "
                         "top grains; launch it at least one grain above the surface")

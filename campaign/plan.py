@@ -128,8 +128,16 @@ def bed_point(point: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
     }
 
 
-SETTLE_NUMERICS_FIELDS = ("characteristic_velocity_m_s",)
-"""The numerics a soft-settled base bed keeps from its point; its stiffness is bed.settle_youngs_modulus_pa."""
+def settle_velocity_m_s(point: dict[str, dict[str, Any]]) -> float:
+    """The characteristic velocity of the base bed's spring: bed.settle_characteristic_velocity_m_s, else
+    the impact's."""
+    own = point["bed"].get("settle_characteristic_velocity_m_s")
+    return point["numerics"]["characteristic_velocity_m_s"] if own is None else own
+
+
+BASE_BED_UNUSED_FIELDS = ("wet_preparation", "relax_cooling_time_s")
+"""Bed settings a base bed, dropped dry and never relaxed, does not use: rungs that differ only in
+them share one base bed (one drop, one packing) instead of dropping the same grains again."""
 
 
 def settle_point(point: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
@@ -140,10 +148,10 @@ def settle_point(point: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
     """
     base = {s: dict(b) for s, b in point.items()}
     base["liquid"] = {"moisture": 0.0}
-    base["bed"] = {k: v for k, v in base["bed"].items() if k != "wet_preparation"}
+    base["bed"] = {k: v for k, v in base["bed"].items() if k not in BASE_BED_UNUSED_FIELDS}
     base["numerics"] = {"stiffness_policy": "reduced",
                         "reduced_youngs_modulus_pa": point["bed"]["settle_youngs_modulus_pa"],
-                        **{k: point["numerics"][k] for k in SETTLE_NUMERICS_FIELDS}}
+                        "characteristic_velocity_m_s": settle_velocity_m_s(point)}
     return base
 
 
@@ -158,7 +166,9 @@ def _add_bed(beds: dict[str, BedRun], sweep: Sweep, bed_index: int, point: dict[
     settle_e = point["bed"].get("settle_youngs_modulus_pa")
     if not wet and settle_e is not None:
         base = settle_point(point)
-        if point["numerics"] != base["numerics"] and simulated_youngs_pa(point) == settle_e:
+        same_spring = (simulated_youngs_pa(point) == settle_e
+                       and point["numerics"]["characteristic_velocity_m_s"] == settle_velocity_m_s(point))
+        if point["numerics"] != base["numerics"] and same_spring:
             return _add_bed(beds, sweep, bed_index, base)
     bpoint = {"sweep_seed": sweep.seed, "bed_index": bed_index, **bed_point(point)}
     bid = point_id(bpoint)

@@ -145,6 +145,14 @@ class Bed(Section):
         "stiffness then starts from the same packing, so runs that differ in E are paired on the same "
         "grains; null: settle at the impact's E",
     )
+    settle_characteristic_velocity_m_s: axis(Num, ge=0.01, le=1000) | None = Field(
+        None,
+        description="shortcut, with settle_youngs_modulus_pa: the characteristic velocity of the base bed's "
+        "hooke spring (the Hertz-equivalent one at this speed), m/s. The drop's grains land at under 1 m/s, "
+        "so a spring sized for the largest V_in is stiffer than the drop needs, and the time step of the "
+        "drop and the cooling scales as v^(-1/5); the relaxation brings the bed to the impact's spring. "
+        "null: the impact's (numerics.characteristic_velocity_m_s)",
+    )
     settle_timestep_fraction: axis(Num, ge=0.001, le=0.25) = Field(
         0.1,
         description="time step of every bed-preparation stage (drop, cooling, stiffness and wet relaxation) "
@@ -349,7 +357,8 @@ class Shortcuts(Section):
 RUNG_PHYSICAL_AXES = ("impact.incident_velocity_m_s", "liquid.moisture", "impact.repeats")
 """Physical settings a convergence rung may restrict (to run an expensive rung on fewer points)."""
 
-RUNG_BED_FIELDS = ("settle_youngs_modulus_pa", "settle_timestep_fraction", "relax_cooling_time_s",
+RUNG_BED_FIELDS = ("settle_youngs_modulus_pa", "settle_characteristic_velocity_m_s", "settle_timestep_fraction",
+                   "relax_cooling_time_s",
                    "cooling_time_s", "drop_height_diameters", "drop_time_factor", "settle_velocity_m_s")
 """Bed-preparation settings a rung may change: how a bed is made, not what it is made of."""
 

@@ -73,14 +73,16 @@ def read_summary(source: Path) -> pd.DataFrame:
     return frame
 
 
-def welch(mean_a: float, sem_a: float, n_a: int, mean_b: float, sem_b: float, n_b: int) -> tuple[float, float]:
-    """b - a and the half-width of its Welch 95% interval (Welch-Satterthwaite degrees of freedom)."""
+def welch(mean_a: float, sem_a: float, n_a: int, mean_b: float, sem_b: float,
+          n_b: int) -> tuple[float, float, float]:
+    """b - a, the half-width of its Welch 95% interval and the t quantile it used (Welch-Satterthwaite
+    degrees of freedom)."""
     var = sem_a ** 2 + sem_b ** 2
     if not (math.isfinite(var) and var > 0 and n_a >= 2 and n_b >= 2):
-        return mean_b - mean_a, math.nan
+        return mean_b - mean_a, math.nan, math.nan
     dof = var ** 2 / (sem_a ** 4 / (n_a - 1) + sem_b ** 4 / (n_b - 1))
     # t_quantile_95 takes a sample size: n values have n - 1 degrees of freedom
-    return mean_b - mean_a, t_quantile_95(dof + 1) * math.sqrt(var)
+    return mean_b - mean_a, t_quantile_95(dof + 1) * math.sqrt(var), t_quantile_95(dof + 1)
 
 
 def shift_table(before: pd.DataFrame, after: pd.DataFrame) -> pd.DataFrame:
@@ -91,27 +93,42 @@ def shift_table(before: pd.DataFrame, after: pd.DataFrame) -> pd.DataFrame:
         for obs in OBSERVABLES:
             if f"{obs}_mean_a" not in r or f"{obs}_mean_b" not in r:
                 continue
-            diff, half = welch(r[f"{obs}_mean_a"], r[f"{obs}_sem_a"], int(r[f"{obs}_count_a"]),
-                               r[f"{obs}_mean_b"], r[f"{obs}_sem_b"], int(r[f"{obs}_count_b"]))
+            diff, half, t_95 = welch(r[f"{obs}_mean_a"], r[f"{obs}_sem_a"], int(r[f"{obs}_count_a"]),
+                                     r[f"{obs}_mean_b"], r[f"{obs}_sem_b"], int(r[f"{obs}_count_b"]))
             rows.append({"incident_velocity": r.incident_velocity, "moisture": r.moisture, "observable": obs,
                          "before": r[f"{obs}_mean_a"], "after": r[f"{obs}_mean_b"], "diff": diff,
-                         "half_width": half, "excludes_zero": bool(math.isfinite(half) and abs(diff) > half)})
+                         "half_width": half, "t_95": t_95, "excludes_zero": bool(math.isfinite(half) and abs(diff) > half)})
     return pd.DataFrame(rows)
 
 
+def pooled_shift(sub: pd.DataFrame) -> tuple[float, float]:
+    """The shift of the sum over cases, relative to the earlier sum, and its 95% half-width: the cases
+    are independent samples, so the variances of their differences add (a normal interval over many
+    cases). One number per observable that a whole campaign's power stands behind, where one case's
+    ten repeats resolve only large shifts."""
+    total = sub.before.sum()
+    if not (math.isfinite(total) and total != 0):
+        return math.nan, math.nan
+    sd = math.sqrt(((sub.half_width / sub.t_95) ** 2).sum())
+    return sub["diff"].sum() / abs(total), 1.96 * sd / abs(total)
+
+
 def markdown(table: pd.DataFrame) -> str:
-    """Per observable: the cases compared, how many intervals exclude zero (and their signs), and the
-    median relative shift."""
-    lines = ["| observable | cases with an interval | intervals excluding zero (+ / -) | median (after - before) / before |",
-             "|---|---|---|---|"]
+    """Per observable: the cases compared, how many intervals exclude zero (and their signs), the median
+    relative shift and the pooled one."""
+    lines = ["| observable | cases with an interval | intervals excluding zero (+ / -) | median (after - before) / before "
+             "| pooled shift of the case sum [95%] |",
+             "|---|---|---|---|---|"]
     for obs, label in OBSERVABLES.items():
         sub = table[(table.observable == obs) & table.half_width.notna()]
         if sub.empty:
             continue
         out = sub[sub.excludes_zero]
         rel = (sub["diff"] / sub.before.abs()).replace([math.inf, -math.inf], math.nan).dropna()
+        shift, half = pooled_shift(sub)
         lines.append(f"| {label} | {len(sub)} | {len(out)} ({int((out['diff'] > 0).sum())} / "
-                     f"{int((out['diff'] < 0).sum())}) | {100 * rel.median():+.1f}% |")
+                     f"{int((out['diff'] < 0).sum())}) | {100 * rel.median():+.1f}% "
+                     f"| {100 * shift:+.1f} ± {100 * half:.1f}% |")
     return "\n".join(lines) + "\n"
 
 

@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 from scipy import stats
 
-from studies.campaign_shift import markdown, page_summary, sem_from_interval, shift_table, welch
+from studies.campaign_shift import markdown, page_summary, pooled_shift, sem_from_interval, shift_table, welch
 
 PAGE = """# Reproduction
 
@@ -42,16 +42,41 @@ def test_the_page_gives_each_cases_mean_standard_error_and_count(tmp_path):
 def test_welch_interval_matches_scipy():
     a, b = np.array([1.0, 2.0, 4.0, 3.0, 5.0]), np.array([2.0, 5.0, 7.0, 4.0, 6.0, 8.0, 3.0])
     sem_a, sem_b = a.std(ddof=1) / math.sqrt(a.size), b.std(ddof=1) / math.sqrt(b.size)
-    diff, half = welch(a.mean(), sem_a, a.size, b.mean(), sem_b, b.size)
+    diff, half, _ = welch(a.mean(), sem_a, a.size, b.mean(), sem_b, b.size)
     ci = stats.ttest_ind(b, a, equal_var=False).confidence_interval(0.95)
     assert diff == pytest.approx(b.mean() - a.mean())
     assert diff - half == pytest.approx(ci.low) and diff + half == pytest.approx(ci.high)
     assert sem_from_interval(0.0, 2.0, 1) != sem_from_interval(0.0, 2.0, 1)  # NaN: no interval of one value
 
 
+CASES = [(v, w) for v in range(1, 8) for w in (0.0, 0.01, 0.02, 0.03)]
+
+
+def _campaign(rng, shift: float, spread: float = 0.05) -> pd.DataFrame:
+    rows = []
+    for v, w in CASES:
+        x = rng.normal(0.6 + shift, spread, 10)
+        rows.append({"incident_velocity": float(v), "moisture": w, "e_r_mean": x.mean(),
+                     "e_r_sem": x.std(ddof=1) / math.sqrt(10), "e_r_count": 10})
+    return pd.DataFrame(rows)
+
+
+def test_the_pooled_shift_covers_no_shift_95_times_in_100_and_finds_a_small_one():
+    rng = np.random.default_rng(7)
+    covered = 0
+    for _ in range(400):
+        shift, half = pooled_shift(shift_table(_campaign(rng, 0.0, 0.2), _campaign(rng, 0.0, 0.2)))
+        covered += abs(shift) <= half
+    assert 0.92 <= covered / 400 <= 0.98
+    # e_r's spread over impact points (0.2 on 0.6), 280 impacts a side: the interval is +-5.5% of the
+    # mean, so an 8% shift stands out of it
+    shift, half = pooled_shift(shift_table(_campaign(rng, 0.0, 0.2), _campaign(rng, 0.05, 0.2)))
+    assert shift - half > 0 and shift == pytest.approx(0.05 / 0.6, abs=0.04) and 0.045 < half < 0.065
+
+
 def test_a_real_shift_is_counted_with_its_sign_and_chance_is_not():
     rng = np.random.default_rng(2)
-    cases = [(v, w) for v in range(1, 8) for w in (0.0, 0.01, 0.02, 0.03)]
+    cases = CASES
 
     def campaign(shift: float) -> pd.DataFrame:
         rows = []

@@ -52,6 +52,55 @@ def test_a_bed_at_the_settle_stiffness_is_the_base_bed_itself(sweep_dict):
     assert len(dry) == 1 and dry[0].parent is None
 
 
+def test_a_settle_spring_of_its_own_drops_the_base_bed_softer_and_relaxes_to_the_impact_spring(sweep_dict):
+    soft = {"bed.settle_youngs_modulus_pa": 5.0e6, "numerics.stiffness_policy": "max_overlap",
+            "numerics.max_overlap_fraction": 0.1}
+    same = _plan(sweep_dict, **soft)
+    own = _plan(sweep_dict, **soft, **{"bed.settle_characteristic_velocity_m_s": 1.0})
+    base_same, base_own = ([b for b in p.beds if b.parent is None][0] for p in (same, own))
+    v_impact = same.impacts[0].point["numerics"]["characteristic_velocity_m_s"]
+    assert v_impact > 1.0 and derive_numerics(base_own.point).characteristic_velocity_m_s == 1.0
+    assert derive_numerics(base_same.point).characteristic_velocity_m_s == v_impact
+    # the drop's step grows as the spring softens: kn ~ v^(2/5), so t_c ~ v^(-1/5)
+    ratio = derive_numerics(base_own.point).timestep_s / derive_numerics(base_same.point).timestep_s
+    assert ratio == pytest.approx(v_impact ** 0.2, rel=1e-6)
+    drop = render("bed.in.j2", bed_context(base_own))
+    assert "characteristicVelocity scalar 1\n" in drop
+    relaxed = [b for b in own.beds if b.parent is not None and b.point["liquid"]["moisture"] == 0]
+    assert relaxed and {b.parent.id for b in relaxed} == {base_own.id}
+    relax = render("bed.in.j2", bed_context(relaxed[0]))
+    assert f"characteristicVelocity scalar {v_impact:g}\n" in relax and "read_data parent.data" in relax
+    # a new base packing: every bed and impact is new, and the record names the spring
+    assert not {b.id for b in own.beds} & {b.id for b in same.beds}
+    assert not {r.id for r in own.impacts} & {r.id for r in same.impacts}
+
+
+def test_a_settle_spring_needs_a_soft_settle_and_must_hold_the_landings(sweep_dict):
+    from campaign.derive import numerics_problems
+    point = _plan(sweep_dict).impacts[0].point
+    alone = copy.deepcopy(point)
+    alone["bed"].update(settle_youngs_modulus_pa=None, settle_characteristic_velocity_m_s=1.0)
+    assert any(p.startswith("bed.settle_characteristic_velocity_m_s: only a soft-settled bed")
+               for p in numerics_problems(alone))
+    tall = copy.deepcopy(point)  # 1e5 grains on a short strip: a loose column 6 m/s of free fall tall
+    tall["grains"]["count"] = 100_000
+    tall["bed"].update(settle_youngs_modulus_pa=5.0e6, settle_characteristic_velocity_m_s=0.01)
+    problems = [p for p in numerics_problems(tall) if p.startswith("bed.settle_characteristic_velocity_m_s")]
+    assert problems and "would overlap by" in problems[0]
+    tall["bed"]["settle_characteristic_velocity_m_s"] = 7.0
+    assert not [p for p in numerics_problems(tall) if p.startswith("bed.settle_characteristic_velocity_m_s")]
+
+
+def test_relaxation_drags_share_one_base_bed(sweep_dict):
+    soft = {"bed.settle_youngs_modulus_pa": 5.0e6, "numerics.stiffness_policy": "max_overlap",
+            "numerics.max_overlap_fraction": 0.1}
+    plans = [_plan(sweep_dict, **soft, **{"bed.relax_cooling_time_s": tau}) for tau in (5.0e-4, 2.0e-3)]
+    bases = [{b.id for b in p.beds if b.parent is None} for p in plans]
+    relaxed = [{b.id for b in p.beds if b.parent is not None} for p in plans]
+    assert bases[0] == bases[1] and len(bases[0]) == 1
+    assert relaxed[0] and not relaxed[0] & relaxed[1]
+
+
 def test_time_step_skin_freezing_and_flight_share_the_beds(sweep_dict):
     base = {b.id for b in _plan(sweep_dict).beds}
     for key, value in [("numerics.timestep_fraction", 0.2), ("numerics.neighbor_skin_diameters", 1.0),
