@@ -151,7 +151,8 @@ class Bed(Section):
         "hooke spring (the Hertz-equivalent one at this speed), m/s. The drop's grains land at under 1 m/s, "
         "so a spring sized for the largest V_in is stiffer than the drop needs, and the time step of the "
         "drop and the cooling scales as v^(-1/5); the relaxation brings the bed to the impact's spring. "
-        "null: the impact's (numerics.characteristic_velocity_m_s)",
+        "Measured on the dun2022 beds at 1 m/s (README, 'Base bed spring'): base beds 10-22% cheaper, the "
+        "packing 1-3% denser; not used there. null: the impact's (numerics.characteristic_velocity_m_s)",
     )
     settle_timestep_fraction: axis(Num, ge=0.001, le=0.25) = Field(
         0.1,
