@@ -101,22 +101,35 @@ def network_stats(contacts: pd.DataFrame, length_m: float, target_x_m: float, wi
     return out
 
 
-def with_sleepers(snapshots: list[LocalSnapshot], sleepers: LocalSnapshot, sleeper_ids: np.ndarray) -> list[LocalSnapshot]:
+def with_sleepers(snapshots: list[LocalSnapshot], sleepers: LocalSnapshot | list[LocalSnapshot],
+                  sleeper_ids: np.ndarray | list[np.ndarray]) -> list[LocalSnapshot]:
     """Each contact snapshot after the grains fell asleep, completed with the contacts among them: those
     leave the contact dumps when they fall asleep (frozen grains have no contacts among themselves) and
     were written then, as they stood; frozen grains do not move, so they stand so at every later time.
     The contacts among the grains frozen from the start are in neither. `sleepers` has id1 and id2; its
-    columns are the snapshots' in number and order."""
-    both = sleepers.entries.id1.isin(sleeper_ids) & sleepers.entries.id2.isin(sleeper_ids)
-    frozen = sleepers.entries[both.to_numpy()]
+    columns are the snapshots' in number and order.
+
+    With several looks, look k's snapshot and ids come k-th: its ids are every sleeper so far, and its
+    contacts lack those among the earlier sleepers (already frozen, so no longer computed), which the
+    earlier looks hold. Each contact is therefore added once, from the look that froze it."""
+    looks = [sleepers] if isinstance(sleepers, LocalSnapshot) else list(sleepers)
+    ids = [sleeper_ids] if isinstance(sleeper_ids, np.ndarray) else list(sleeper_ids)
+    if len(looks) != len(ids):
+        raise ValueError(f"{len(looks)} sleeper contact snapshots but {len(ids)} lists of sleeper ids")
+    frozen_at = []
+    for look, who in zip(looks, ids):
+        both = look.entries.id1.isin(who) & look.entries.id2.isin(who)
+        frozen_at.append((look.timestep, look.entries[both.to_numpy()]))
     out = []
     for snap in snapshots:
-        if snap.timestep > sleepers.timestep and len(frozen):
+        extra = [frozen for step, frozen in frozen_at if snap.timestep > step and len(frozen)]
+        for frozen in extra:
             if frozen.shape[1] != snap.entries.shape[1]:
                 raise ValueError(f"the sleepers' contacts have {frozen.shape[1]} columns, the snapshot "
                                  f"{snap.entries.shape[1]}")
-            extra = frozen.set_axis(snap.entries.columns, axis=1)
-            snap = dataclasses.replace(snap, entries=pd.concat([snap.entries, extra], ignore_index=True))
+        if extra:
+            added = [f.set_axis(snap.entries.columns, axis=1) for f in extra]
+            snap = dataclasses.replace(snap, entries=pd.concat([snap.entries, *added], ignore_index=True))
         out.append(snap)
     return out
 
@@ -129,6 +142,6 @@ def read_contact_snapshots(pairs_path: Path | str, columns: Sequence[str] | None
     sleepers, ids = pairs_path.with_name(DUMP_SLEEPERS), pairs_path.with_name(DUMP_SLEEPER_IDS)
     if not snaps or not sleepers.exists():
         return snaps
-    (frozen,) = read_local_dump(sleepers, pair_gran_local_columns(PAIR_KEYWORDS))  # what the deck writes
-    (who,) = read_dump(ids)
-    return with_sleepers(snaps, frozen, who.atoms.id.to_numpy())
+    looks = read_local_dump(sleepers, pair_gran_local_columns(PAIR_KEYWORDS))  # what the deck writes
+    who = [frame.atoms.id.to_numpy() for frame in read_dump(ids)]
+    return with_sleepers(snaps, looks, who)

@@ -196,6 +196,9 @@ def _geometry_problems(point: dict[str, Any]) -> list[str]:
             f"grain by {overlap:.2f} <d> (more than {MAX_OVERLAP_AT_IMPACT:g}); raise the stiffness "
             "(max_overlap_fraction, reduced_youngs_modulus_pa) or characteristic_velocity_m_s")
     problems += _settle_spring_problems(point)
+    if point["shortcuts"].get("sleep_again_every_s") is not None and point["shortcuts"].get("sleep_after_impact_s") is None:
+        problems.append("shortcuts.sleep_again_every_s: the looks after the first need the first one; set "
+                        "shortcuts.sleep_after_impact_s too, or null this")
     if imp["launch_height_diameters"] * dmean <= imp["incident_diameter_m"] / 2 + num.diameter_max_m / 2:
         problems.append("impact.launch_height_diameters: the incident grain would start inside the bed's "
                         "top grains; launch it at least one grain above the surface")

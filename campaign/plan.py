@@ -32,6 +32,7 @@ BED_EXCLUDED_FIELDS = {
     ("shortcuts", "flight"),
     ("shortcuts", "sleep_after_impact_s"),
     ("shortcuts", "sleep_speed_m_s"),
+    ("shortcuts", "sleep_again_every_s"),
 }
 """Settings that select or use beds without changing one: impacts that differ only in these share beds."""
 

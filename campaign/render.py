@@ -294,16 +294,28 @@ def trim_context(point: dict[str, Any], target_x_m: float, length_m: float) -> d
 
 def sleep_context(point: dict[str, Any], timestep_s: float, flight_time_s: float,
                   end_step: int) -> dict[str, Any] | None:
-    """The step on which the grains at rest fall asleep; None when none sleep (also when that is past
-    the end). Steps count from the launch (the deck's reset_timestep), so it is `sleep_after_impact_s`
-    after the exact flight time to the surface, whatever step the closed-form flight starts on."""
-    after = point["shortcuts"].get("sleep_after_impact_s")
+    """The step on which the grains at rest fall asleep, and the steps of the later looks; None when none
+    sleep (also when that is past the end). Steps count from the launch (the deck's reset_timestep), so
+    the first is `sleep_after_impact_s` after the exact flight time to the surface, whatever step the
+    closed-form flight starts on; then every `sleep_again_every_s` before the end."""
+    sc = point["shortcuts"]
+    after = sc.get("sleep_after_impact_s")
     if after is None:
         return None
     step = steps_for(flight_time_s + after, timestep_s)
     if step >= end_step:
         return None
-    return {"speed_m_s": point["shortcuts"]["sleep_speed_m_s"], "after_impact_s": after, "step": step}
+    every = sc.get("sleep_again_every_s")
+    looks = [step]
+    if every is not None:
+        gap = max(1, steps_for(every, timestep_s))
+        looks += list(range(step + gap, end_step, gap))[:MAX_LOOKS - 1]
+    return {"speed_m_s": sc["sleep_speed_m_s"], "after_impact_s": after, "step": step, "every_s": every,
+            "looks": looks}
+
+
+MAX_LOOKS = 8
+"""Looks at most in one impact: each makes two groups of LIGGGHTS' 32 (the deck uses 15 of its own)."""
 
 
 FLIGHT_CLEARANCE_DIAMETERS = 0.5

@@ -289,6 +289,7 @@ def shortcuts_record(point: dict[str, Any], num: Any) -> dict[str, Any]:
             "flight": sc.get("flight", "simulated"),
             "sleep_after_impact_s": sc.get("sleep_after_impact_s"),
             "sleep_speed_m_s": sc.get("sleep_speed_m_s"),
+            "sleep_again_every_s": sc.get("sleep_again_every_s"),
             "settle_youngs_modulus_pa": point["bed"].get("settle_youngs_modulus_pa"),
             "settle_characteristic_velocity_m_s": point["bed"].get("settle_characteristic_velocity_m_s"),
             "stiffness_policy": point["numerics"]["stiffness_policy"],

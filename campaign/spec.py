@@ -353,6 +353,14 @@ class Shortcuts(Section):
     )
     sleep_speed_m_s: axis(Num, gt=0, le=1) = Field(
         1.0e-3, description="speed (m/s) below which a grain in contact counts as at rest and falls asleep")
+    sleep_again_every_s: axis(Num, gt=0, le=1) | None = Field(
+        None,
+        description="after the first look, the grains still awake are looked at again every this many "
+        "seconds until t_end (8 looks at most): those at rest then fall asleep too, their contacts written "
+        "first (dump.sleepers and dump.sleeperids get one snapshot per look). A sleeper never wakes: "
+        "LIGGGHTS drops the contact history of a pair it stops computing, so a woken pair would lose its "
+        "liquid bridge. For a dry bed, which still rings at the first look. null: one look",
+    )
 
 
 RUNG_PHYSICAL_AXES = ("impact.incident_velocity_m_s", "liquid.moisture", "impact.repeats")

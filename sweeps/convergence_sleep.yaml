@@ -18,3 +18,7 @@ convergence:
     - name: sleep
       settings: {bed.drop_time_factor: 2.0, bed.settle_timestep_fraction: 0.1,
                  shortcuts.sleep_after_impact_s: [0.005, 0.01, 0.02]}
+    # later looks (sleepers never wake): for a dry bed, which still rings at 10 ms
+    - name: sleep_again
+      settings: {bed.drop_time_factor: 2.0, bed.settle_timestep_fraction: 0.1,
+                 shortcuts.sleep_after_impact_s: 0.01, shortcuts.sleep_again_every_s: [0.005, 0.01]}
