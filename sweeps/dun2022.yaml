@@ -99,3 +99,5 @@ shortcuts:
   # compression at t_end is +218 +- 122% (20 ms: +93 +- 83%); set null to read dry contact forces.
   sleep_after_impact_s: 0.01
   sleep_speed_m_s: 1.0e-3
+  # Later looks (sleep_again_every_s: 0.01) put a dry bed's ringing grains to sleep too: dry impacts 0.81
+  # +- 0.09 of the CPU, wet unchanged, V_ej at t_end +2.1 +- 1.7% (README "Later looks"); not taken.
