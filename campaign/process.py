@@ -118,9 +118,10 @@ def _peak_memory_mb(pid: int) -> float | None:
 
 
 def _exit_waiter(pid: int):
-    """A function that waits up to `timeout` seconds for the child to exit and says whether it has.
+    """A function that waits up to `timeout` seconds for the child to exit and says whether it has, and
+    the pidfd it polls (None without one; the caller closes it).
 
-    It returns as soon as the child exits (a pidfd polled with the timeout), so no core idles between
+    The function returns as soon as the child exits (a pidfd polled with the timeout), so no core idles between
     one run's end and the next run's start; where pidfds are missing (Linux before 5.3), it sleeps the
     timeout and then looks.
     """
