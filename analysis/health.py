@@ -67,15 +67,26 @@ def dumps_problem(run_dir: Path, last_steps: dict[str, list[int]]) -> str | None
     return None
 
 
+def read_full_dump(full_dump: Path) -> list | None:
+    """Every frame of a run's full dump, NaNs kept for the checks to find; None where it cannot be read
+    (impact_problem then says why). Read once, it serves the checks and then the analysis."""
+    try:
+        return read_dump(full_dump, allow_nan=True)
+    except (OSError, DumpFormatError):
+        return None
+
+
 def impact_problem(full_dump: Path, n_atoms: int, last_steps: dict[str, list[int]], energy_budget_j: float,
-                   d_mean_m: float, geometry: str = "monolayer") -> tuple[str, str] | None:
-    """(reason, message) for the first check the run fails, None if it passes them all."""
+                   d_mean_m: float, geometry: str = "monolayer", snaps: list | None = None) -> tuple[str, str] | None:
+    """(reason, message) for the first check the run fails, None if it passes them all. `snaps`: the
+    full dump's frames, when the caller has read them (read_full_dump)."""
     if problem := dumps_problem(full_dump.parent, last_steps):
         return "incomplete_dump", problem
-    try:
-        snaps = read_dump(full_dump, allow_nan=True)
-    except (OSError, DumpFormatError) as exc:
-        return "incomplete_dump", f"{full_dump.name} cannot be read: {exc}"
+    if snaps is None:
+        try:
+            snaps = read_dump(full_dump, allow_nan=True)
+        except (OSError, DumpFormatError) as exc:
+            return "incomplete_dump", f"{full_dump.name} cannot be read: {exc}"
     for snap in snaps:
         a = to_plane(snap.atoms, geometry)
         if len(a) != n_atoms:

@@ -243,11 +243,12 @@ def kinetic_energy_j(frame: pd.DataFrame) -> float:
     return float(0.5 * np.sum(frame["mass"] * (frame.vx**2 + frame.vy**2 + frame.vz**2)))
 
 
-def analyse_impact(run_dir: Path, analysis: dict[str, Any] | None = None) -> dict[str, Any]:
+def analyse_impact(run_dir: Path, analysis: dict[str, Any] | None = None, full: list | None = None) -> dict[str, Any]:
     """Every per-impact number of the splash, plus its per-ejectum rows under 'ejecta'.
 
     `analysis` overrides the definitions the run was made with (the sweep's `analysis:` block), so
-    finished runs can be re-read under new definitions without rerunning LIGGGHTS.
+    finished runs can be re-read under new definitions without rerunning LIGGGHTS. `full`: the frames
+    of dump.full, when the caller has read them already (the runner's checks have; they found no NaN).
     """
     run_dir = Path(run_dir)
     sp = read_statepoint(run_dir)
@@ -259,7 +260,7 @@ def analyse_impact(run_dir: Path, analysis: dict[str, Any] | None = None) -> dic
     h_ej = an["ejection_height_diameters"] * dmean
     h_lift = an["lift_height_diameters"] * dmean
     geometry = geometry_of(sp)
-    full = read_dump(run_dir / DUMP_FULL)
+    full = read_dump(run_dir / DUMP_FULL) if full is None else full
     first, last = to_plane(full[0].atoms, geometry), to_plane(full[-1].atoms, geometry)
     length = sp["derived"]["bed_length_m"]
     surface = pre_impact_surface(first, inc_id, length, an["surface_window_diameters"] * dmean)

@@ -40,7 +40,7 @@ from analysis.files import (
     atomic_write_text,
     read_json,
 )
-from analysis.health import impact_problem
+from analysis.health import impact_problem, read_full_dump
 from analysis.logfile import run_cost
 from analysis.packing import packing_stats
 from analysis.plane import to_plane
@@ -194,28 +194,32 @@ class ImpactRun:
             "capillary": ctx["capillary"], "derived": ctx["derived"], "incident": ctx["incident"],
             "n_bed_grains": ctx["n_grains"], **provenance()})
         result, status = launch(ws, run_dir, self.deck, attempt)
+        frames = None
         if result.returncode != 0 or result.error is not None:
             status.update(state=FAILED, reason="liggghts_error", error=result.error)
-        elif (problem := self._problem(run_dir, ctx, status.get("cost") or {})) is not None:
+        elif (problem := self._problem(run_dir, ctx, status.get("cost") or {},
+                                       frames := read_full_dump(run_dir / DUMP_FULL))) is not None:
             status.update(state=FAILED, reason=problem[0], error=problem[1])
         else:
-            status.update(self._analyse(run_dir))
+            status.update(self._analyse(run_dir, frames))
         finish(ws, run_dir, status)
         return status
 
-    def _problem(self, run_dir: Path, ctx: dict[str, Any], cost: dict[str, Any]) -> tuple[str, str] | None:
+    def _problem(self, run_dir: Path, ctx: dict[str, Any], cost: dict[str, Any],
+                 frames: list | None) -> tuple[str, str] | None:
         """A finished impact that blew up (analysis/health.py), or None; `cost` is the log's (RunCost),
-        whose kept count is the bed grains the run started with when the frozen shell deleted some."""
+        whose kept count is the bed grains the run started with when the frozen shell deleted some;
+        `frames` the full dump, read once for the checks and the analysis (None: unreadable)."""
         g, inc, geometry = self.point["grains"], ctx["incident"], self.point["shortcuts"]["geometry"]
         mass = physics.grain_mass_kg(inc["diameter_m"], inc["density_kg_m3"], geometry)
         budget = 0.5 * mass * inc["speed_m_s"] ** 2 + mass * physics.G_M_S2 * inc["height_m"]
         kept = cost.get("bed_grains_kept") or g["count"]
         return impact_problem(run_dir / DUMP_FULL, kept + 1, ctx["derived"]["dump_last_steps"], budget,
-                              g["diameter_mean_m"], geometry)
+                              g["diameter_mean_m"], geometry, snaps=frames)
 
-    def _analyse(self, run_dir: Path) -> dict[str, Any]:
+    def _analyse(self, run_dir: Path, frames: list | None) -> dict[str, Any]:
         try:
-            atomic_write_json(run_dir / SPLASH, analyse_impact(run_dir))
+            atomic_write_json(run_dir / SPLASH, analyse_impact(run_dir, full=frames))
             return {"state": DONE, "outputs": fingerprint(run_dir, self.outputs)}
         except Exception as exc:  # the analysis of one run must not stop the campaign
             return {"state": FAILED, "reason": "analysis_failed", "traceback": traceback.format_exc(),

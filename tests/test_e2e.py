@@ -116,6 +116,21 @@ def test_report_rereads_only_the_dumps_of_stale_splash_files(smoke_ws):
             stale.write_text(json.dumps(made))
 
 
+def test_the_full_dump_read_once_serves_the_checks_and_the_analysis(smoke_ws):
+    """The runner reads dump.full once (NaNs kept) for the blow-up checks and hands it to the analysis:
+    the same splash numbers as the analysis reading the dump itself."""
+    from analysis.health import read_full_dump
+    from analysis.splash import analyse_impact
+
+    ws, _ = smoke_ws
+    for run_dir in sorted((ws / "impacts").iterdir()):
+        frames = read_full_dump(run_dir / "dump.full")
+        assert frames is not None and len(frames) >= 2
+        own = json.dumps(analyse_impact(run_dir), sort_keys=True, default=str)
+        assert json.dumps(analyse_impact(run_dir, full=frames), sort_keys=True, default=str) == own
+    assert read_full_dump(ws / "no such dump") is None
+
+
 def _slow_sweep(tmp_path: Path) -> Path:
     data = read_yaml((SWEEPS / "smoke.yaml").read_text())
     data["impact"]["repeats"] = 3
