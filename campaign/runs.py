@@ -194,7 +194,6 @@ class ImpactRun:
             "capillary": ctx["capillary"], "derived": ctx["derived"], "incident": ctx["incident"],
             "n_bed_grains": ctx["n_grains"], **provenance()})
         result, status = launch(ws, run_dir, self.deck, attempt)
-        frames = None
         if result.returncode != 0 or result.error is not None:
             status.update(state=FAILED, reason="liggghts_error", error=result.error)
         elif (problem := self._problem(run_dir, ctx, status.get("cost") or {},
