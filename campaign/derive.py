@@ -196,9 +196,10 @@ def _geometry_problems(point: dict[str, Any]) -> list[str]:
             f"grain by {overlap:.2f} <d> (more than {MAX_OVERLAP_AT_IMPACT:g}); raise the stiffness "
             "(max_overlap_fraction, reduced_youngs_modulus_pa) or characteristic_velocity_m_s")
     problems += _settle_spring_problems(point)
-    if point["shortcuts"].get("sleep_again_every_s") is not None and point["shortcuts"].get("sleep_after_impact_s") is None:
-        problems.append("shortcuts.sleep_again_every_s: the looks after the first need the first one; set "
-                        "shortcuts.sleep_after_impact_s too, or null this")
+    for field in ("sleep_again_every_s", "wet_sleep_after_impact_s", "wet_sleep_speed_m_s"):
+        if point["shortcuts"].get(field) is not None and point["shortcuts"].get("sleep_after_impact_s") is None:
+            problems.append(f"shortcuts.{field}: only grains that fall asleep at all use it; set "
+                            "shortcuts.sleep_after_impact_s too, or null this")
     if imp["launch_height_diameters"] * dmean <= imp["incident_diameter_m"] / 2 + num.diameter_max_m / 2:
         problems.append("impact.launch_height_diameters: the incident grain would start inside the bed's "
                         "top grains; launch it at least one grain above the surface")
@@ -234,3 +235,22 @@ def _geometry_problems(point: dict[str, Any]) -> list[str]:
 
 def steps_for(duration_s: float, timestep_s: float) -> int:
     return max(1, math.ceil(duration_s / timestep_s - 1e-9))
+
+
+WET_SLEEP_FIELDS = {"sleep_after_impact_s": "wet_sleep_after_impact_s", "sleep_speed_m_s": "wet_sleep_speed_m_s"}
+"""Each sleep setting and the field that overrides it on a wet bed."""
+
+
+def sleep_settings(point: dict[str, Any]) -> dict[str, Any]:
+    """The first look's time (s after the incident grain reaches the surface) and the speed at rest (m/s)
+    this point's impact uses: a wet bed's own values where the sweep gives them (shortcuts.wet_sleep_*),
+    else the shared ones. The time is None when no grain sleeps."""
+    sc = point["shortcuts"]
+    wet = point["liquid"]["moisture"] > 0
+    out = {}
+    for field, wet_field in WET_SLEEP_FIELDS.items():
+        own = sc.get(wet_field) if wet else None
+        out[field] = sc.get(field) if own is None else own
+    if sc.get("sleep_after_impact_s") is None:
+        out["sleep_after_impact_s"] = None
+    return out

@@ -14,7 +14,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
-from .derive import simulated_youngs_pa
+from .derive import WET_SLEEP_FIELDS, simulated_youngs_pa
 from .identity import derived_seed, point_id
 from .runs import BedRun, ImpactRun
 from .spec import SECTIONS, Sweep
@@ -33,6 +33,8 @@ BED_EXCLUDED_FIELDS = {
     ("shortcuts", "sleep_after_impact_s"),
     ("shortcuts", "sleep_speed_m_s"),
     ("shortcuts", "sleep_again_every_s"),
+    ("shortcuts", "wet_sleep_after_impact_s"),
+    ("shortcuts", "wet_sleep_speed_m_s"),
 }
 """Settings that select or use beds without changing one: impacts that differ only in these share beds."""
 
@@ -101,6 +103,7 @@ def _resolve(point: dict[str, dict[str, Any]], largest_velocity: float) -> dict[
     if point["liquid"]["moisture"] == 0:
         point["liquid"] = {"moisture": 0.0}
         point["bed"] = {k: v for k, v in point["bed"].items() if k != "wet_preparation"}
+        point["shortcuts"] = {k: v for k, v in point["shortcuts"].items() if k not in WET_SLEEP_FIELDS.values()}
     if point["numerics"]["characteristic_velocity_m_s"] is None:
         point["numerics"]["characteristic_velocity_m_s"] = largest_velocity
     if point["impact"]["incident_diameter_m"] is None:

@@ -18,7 +18,7 @@ import numpy as np
 
 from . import physics
 from .bedgen import loose_packing_height_m
-from .derive import DerivedNumerics, derive_numerics, smallest_contact_time_s, steps_for
+from .derive import DerivedNumerics, derive_numerics, sleep_settings, smallest_contact_time_s, steps_for
 from .liquid import capillary_block
 
 if TYPE_CHECKING:
@@ -299,7 +299,8 @@ def sleep_context(point: dict[str, Any], timestep_s: float, flight_time_s: float
     the first is `sleep_after_impact_s` after the exact flight time to the surface, whatever step the
     closed-form flight starts on; then every `sleep_again_every_s` before the end."""
     sc = point["shortcuts"]
-    after = sc.get("sleep_after_impact_s")
+    chosen = sleep_settings(point)
+    after = chosen["sleep_after_impact_s"]
     if after is None:
         return None
     step = steps_for(flight_time_s + after, timestep_s)
@@ -310,7 +311,7 @@ def sleep_context(point: dict[str, Any], timestep_s: float, flight_time_s: float
     if every is not None:
         gap = max(1, steps_for(every, timestep_s))
         looks += list(range(step + gap, end_step, gap))[:MAX_LOOKS - 1]
-    return {"speed_m_s": sc["sleep_speed_m_s"], "after_impact_s": after, "step": step, "every_s": every,
+    return {"speed_m_s": chosen["sleep_speed_m_s"], "after_impact_s": after, "step": step, "every_s": every,
             "looks": looks}
 
 

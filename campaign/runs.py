@@ -49,7 +49,7 @@ from analysis.splash import analyse_impact
 from . import __version__, physics
 from .bedgen import loose_packing, write_data_file
 from .binary import liggghts_path, version_banner
-from .derive import derive_numerics
+from .derive import derive_numerics, sleep_settings
 from .errors import RunIdentityError
 from .identity import point_id
 from .process import run_liggghts
@@ -290,8 +290,7 @@ def shortcuts_record(point: dict[str, Any], num: Any) -> dict[str, Any]:
             "frozen_distance_diameters": sc.get("frozen_distance_diameters"),
             "frozen_shell_diameters": sc.get("frozen_shell_diameters"),
             "flight": sc.get("flight", "simulated"),
-            "sleep_after_impact_s": sc.get("sleep_after_impact_s"),
-            "sleep_speed_m_s": sc.get("sleep_speed_m_s"),
+            **sleep_settings(point),
             "sleep_again_every_s": sc.get("sleep_again_every_s"),
             "settle_youngs_modulus_pa": point["bed"].get("settle_youngs_modulus_pa"),
             "settle_characteristic_velocity_m_s": point["bed"].get("settle_characteristic_velocity_m_s"),

@@ -176,7 +176,9 @@ class Bed(Section):
 class Impact(Section):
     """The incident grain: launched above the surface at an angle, tracked until t_end."""
 
-    incident_velocity_m_s: axis(Num, gt=0, le=100) = Field(description="launch speed V_in, m/s")
+    incident_velocity_m_s: axis(Num, ge=0.01, le=100) = Field(
+        description="launch speed V_in, m/s; at least 0.01, the slowest characteristic velocity a spring takes "
+        "(the largest V_in is the spring's own unless numerics.characteristic_velocity_m_s is given)")
     incident_angle_deg: axis(Num, gt=0, lt=90) = Field(
         11.5, description="launch angle below the horizontal, degrees"
     )
@@ -360,6 +362,18 @@ class Shortcuts(Section):
         "first (dump.sleepers and dump.sleeperids get one snapshot per look). A sleeper never wakes: "
         "LIGGGHTS drops the contact history of a pair it stops computing, so a woken pair would lose its "
         "liquid bridge. For a dry bed, which still rings at the first look. null: one look",
+    )
+    wet_sleep_after_impact_s: axis(Num, gt=0, le=1) | None = Field(
+        None,
+        description="on a wet bed (w > 0), the time of the first look instead of sleep_after_impact_s, s "
+        "after the incident grain reaches the surface: the liquid bridges' viscous force quiets a wet bed "
+        "sooner than a dry one, which still rings at 10 ms. Dry runs never read it (their ids do not change "
+        "with it). null: sleep_after_impact_s",
+    )
+    wet_sleep_speed_m_s: axis(Num, gt=0, le=1) | None = Field(
+        None,
+        description="on a wet bed (w > 0), the speed below which a grain in contact falls asleep instead of "
+        "sleep_speed_m_s, m/s. null: sleep_speed_m_s",
     )
 
 

@@ -17,7 +17,7 @@ import yaml
 from analysis.contacts import PAIR_KEYWORDS, read_contact_snapshots, with_sleepers
 from analysis.dumps import LocalSnapshot, pair_gran_local_columns, read_dump, read_local_dump
 from analysis.logfile import run_cost
-from campaign.derive import numerics_problems
+from campaign.derive import derive_numerics, numerics_problems
 from campaign.plan import make_plan
 from campaign.render import MAX_LOOKS, impact_context, render
 from campaign.spec import parse_sweep
@@ -98,6 +98,38 @@ def test_later_looks_need_a_first_one(sweep_dict):
     assert any(p.startswith("shortcuts.sleep_again_every_s:") for p in numerics_problems(point))
 
 
+def test_a_wet_bed_looks_at_its_own_time_and_speed_and_dry_runs_keep_their_ids(sweep_dict):
+    from campaign.runs import shortcuts_record
+    data = copy.deepcopy(sweep_dict)
+    data["liquid"]["moisture"] = [0.0, 0.03]
+    data.setdefault("shortcuts", {}).update(sleep_after_impact_s=0.004, sleep_speed_m_s=1.0e-3)
+    shared = make_plan(parse_sweep(data))
+    data["shortcuts"].update(wet_sleep_after_impact_s=0.002, wet_sleep_speed_m_s=5.0e-3)
+    own = make_plan(parse_sweep(data))
+    for run in own.impacts:
+        ctx = impact_context(run)
+        sleep, dt = ctx["impact"]["sleep"], ctx["derived"]["timestep_s"]
+        wet = run.point["liquid"]["moisture"] > 0
+        after, speed = (0.002, 5.0e-3) if wet else (0.004, 1.0e-3)
+        assert sleep["step"] * dt == pytest.approx(ctx["derived"]["launch"]["flight_time_s"] + after, abs=dt)
+        assert f"variable atrest atom v_speed<{speed:g}\n" in render("impact.in.j2", ctx)
+        record = shortcuts_record(run.point, derive_numerics(run.point))
+        assert (record["sleep_after_impact_s"], record["sleep_speed_m_s"]) == (after, speed)
+    dry = {r.id for r in shared.impacts if not r.point["liquid"]["moisture"]}
+    wet = {r.id for r in shared.impacts if r.point["liquid"]["moisture"]}
+    assert dry == {r.id for r in own.impacts if not r.point["liquid"]["moisture"]}  # dry runs never read them
+    assert not wet & {r.id for r in own.impacts}
+    assert {b.id for b in shared.beds} == {b.id for b in own.beds}
+
+
+def test_a_wet_look_needs_grains_that_sleep_at_all(sweep_dict):
+    point = copy.deepcopy(_impact(sweep_dict).point)
+    for field in ("wet_sleep_after_impact_s", "wet_sleep_speed_m_s"):
+        bad = copy.deepcopy(point)
+        bad["shortcuts"].update(sleep_after_impact_s=None, **{field: 0.005})
+        assert any(p.startswith(f"shortcuts.{field}:") for p in numerics_problems(bad)), field
+
+
 def _snap(step, rows):
     cols = ["id1", "id2", "fn"]
     return LocalSnapshot(timestep=step, box_m=np.zeros((3, 2)), entries=pd.DataFrame(rows, columns=cols))
@@ -124,14 +156,18 @@ def test_each_look_adds_the_contacts_it_froze_once():
 
 
 @pytest.mark.liggghts
-@pytest.mark.parametrize("again_s", [None, 0.001], ids=["one look", "looks every ms"])
-def test_the_binary_freezes_sleepers_and_the_analysis_keeps_their_contacts(tmp_path, again_s):
+@pytest.mark.parametrize("again_s,wet_look", [(None, False), (0.001, False), (None, True)],
+                         ids=["one look", "looks every ms", "a wet bed's own look"])
+def test_the_binary_freezes_sleepers_and_the_analysis_keeps_their_contacts(tmp_path, again_s, wet_look):
     sweep = yaml.safe_load((SWEEPS / "smoke.yaml").read_text())
     sweep["name"] = "smoke_sleep"
     sweep["impact"].update(incident_velocity_m_s=[2.0])
     sweep["liquid"] = {"moisture": [0.03]}  # bridges between grains apart must survive the freezing
     sweep["output"]["full_dump_interval_s"] = 1.0e-3  # frames enough after the look
     sweep["shortcuts"] = {"sleep_after_impact_s": [0.003], "sleep_speed_m_s": 0.02, "sleep_again_every_s": again_s}
+    if wet_look:  # the shared look would come after t_end: only the wet bed's own one can freeze anything
+        sweep["shortcuts"].update(sleep_after_impact_s=[0.5], sleep_speed_m_s=1.0e-6,
+                                  wet_sleep_after_impact_s=0.003, wet_sleep_speed_m_s=0.02)
     run_dir = run_single_impact(sweep, tmp_path)
     looks = read_dump(run_dir / "dump.sleeperids")
     planned = (run_dir / "in.impact").read_text().count("\ndump sleeperids ")

@@ -28,7 +28,7 @@ def _errors(data) -> list[str]:
 @pytest.mark.parametrize(
     "section, field, value, expected",
     [
-        ("impact", "incident_velocity_m_s", [-1.0], "impact.incident_velocity_m_s.0: Input should be greater than 0"),
+        ("impact", "incident_velocity_m_s", [-1.0], "impact.incident_velocity_m_s.0: Input should be greater than or equal to 0.01"),
         ("impact", "incident_angle_deg", 90, "impact.incident_angle_deg.0: Input should be less than 90"),
         ("impact", "incident_angle_deg", 0, "impact.incident_angle_deg.0: Input should be greater than 0"),
         ("liquid", "moisture", [0.0, 0.5], "liquid.moisture.1: Input should be less than or equal to 0.3"),
@@ -93,7 +93,7 @@ def test_enumeration_lists_choices(sweep_dict):
 def test_extra_cases_are_checked(sweep_dict):
     sweep_dict["extra_cases"] = [{"impact.incident_velocity_m_s": -2}, {"impact.nope": 1}]
     messages = _errors(sweep_dict)
-    assert any(m.startswith("extra_cases.0.impact.incident_velocity_m_s.0: Input should be greater than 0") for m in messages)
+    assert any(m.startswith("extra_cases.0.impact.incident_velocity_m_s.0: Input should be greater than or equal to 0.01") for m in messages)
     assert any(m.startswith("extra_cases.1.impact.nope: unknown setting") for m in messages)
 
 
