@@ -70,7 +70,15 @@ def by_point(diff: pd.Series, point: pd.Series) -> dict[str, float]:
 
 
 def _groups(frame: pd.DataFrame, by: list[str]) -> Iterable[tuple[dict[str, float | str], pd.DataFrame]]:
+    """All pairs, then each value of each `by` column alone (a shortcut may act on wet beds only), then
+    each combination of them."""
     yield {"group": "all", **{k: math.nan for k in GROUP_LABELS}}, frame
+    for key in by if len(by) > 1 else []:
+        yield from _value_groups(frame, [key])
+    yield from _value_groups(frame, by)
+
+
+def _value_groups(frame: pd.DataFrame, by: list[str]) -> Iterable[tuple[dict[str, float | str], pd.DataFrame]]:
     for values, sub in frame.groupby(by, sort=True):
         values = values if isinstance(values, tuple) else (values,)
         label = " ".join(f"{GROUP_LABELS[k]}={v:g}" for k, v in zip(by, values))
@@ -80,8 +88,8 @@ def _groups(frame: pd.DataFrame, by: list[str]) -> Iterable[tuple[dict[str, floa
 
 def convergence_table(rows: pd.DataFrame, observables: list[str] | None = None,
                       by: tuple[str, ...] = ("incident_velocity", "moisture")) -> pd.DataFrame:
-    """One row per rung x reference x observable x group (all pairs, then each V_in and w, or each
-    value of `by`: beds are paired per moisture only).
+    """One row per rung x reference x observable x group (all pairs, then each V_in alone, each w alone
+    and each V_in and w; or each value of `by`: beds are paired per moisture only).
 
     `rows` needs: rung, reference, pair_key, the `by` columns, cpu_time_s, wall_time_s and the
     observables. The reference rung's own rows compare it with itself (difference 0, speedup 1).

@@ -181,7 +181,8 @@ def write_bed_convergence(study: Study, ws: Workspace) -> str:
 
 
 def write_convergence(study: Study, ws: Workspace) -> dict[str, Any]:
-    """tables/convergence.{csv,parquet,md} and figures/convergence.png from the finished impacts."""
+    """tables/convergence.{csv,parquet,md} and figures/convergence.png from the finished impacts; with
+    more than one moisture, each moisture's own table (in convergence.md) and figure too."""
     from analysis.convergence import convergence_table, markdown_table
     from analysis.convergence_plot import plot_convergence
     from analysis.tables import runs_table, write_frame
@@ -201,6 +202,11 @@ def write_convergence(study: Study, ws: Workspace) -> dict[str, Any]:
     order = [r.name for r in study.rungs]
     labels = {r.name: settings_label(r.settings) for r in study.rungs}
     md = markdown_table(table, labels, order) if not table.empty else "(no pairs yet)\n"
+    moistures = [g for g in dict.fromkeys(table.group) if g.startswith("w=")] if not table.empty else []
+    if len(moistures) > 1:  # each moisture on its own: a shortcut may act on wet beds only
+        md += "".join(f"\n{g}:\n\n" + markdown_table(table, labels, order, group=g) for g in moistures)
     (ws.tables_dir / "convergence.md").write_text(md)
     figure = plot_convergence(table, ws.figures_dir / "convergence.png") if not table.empty else None
+    for group in moistures if len(moistures) > 1 else []:
+        plot_convergence(table, ws.figures_dir / f"convergence_{group.replace('=', '')}.png", group=group)
     return {"table": table, "markdown": md, "figure": figure, "beds_markdown": beds_md}

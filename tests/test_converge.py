@@ -132,8 +132,10 @@ def test_convergence_table_pairs_by_key_and_gives_cost_ratios():
     assert pooled.speedup_cpu == pytest.approx(10.0) and pooled.cpu_s_per_impact == 1.0
     assert pooled.reference_mean == pytest.approx(base.mean())
     assert not pooled.zero_in_ci and not pooled.within_tolerance
-    per_speed = table[(table.rung == "b") & (table.group != "all")]
+    per_speed = table[(table.rung == "b") & table.group.str.startswith("V_in=") & ~table.group.str.contains("w=")]
     assert sorted(per_speed.incident_velocity) == [1.0, 5.0] and (per_speed.n_pairs == 3).all()
+    per_case = table[(table.rung == "b") & table.group.str.contains(" w=")]
+    assert list(per_case.group) == ["V_in=1 w=0", "V_in=5 w=0"] and (per_case.n_pairs == 3).all()
     itself = table[(table.rung == "a") & (table.group == "all")].iloc[0]
     assert itself.diff_mean == 0 and itself.speedup_cpu == 1.0
 
@@ -230,3 +232,23 @@ def test_pairs_on_one_impact_point_count_once_in_the_interval_over_points():
     assert pooled.point_half_width > pooled.diff_half_width
     md = markdown_table(convergence_table(rows, observables=["e_r"]), {}, ["a", "b"])
     assert "(n=9; 3 points: ±" in md
+
+
+def test_each_moisture_and_each_speed_also_gets_its_own_group():
+    """A shortcut may act on wet beds only: the pooled interval hides that, each moisture's shows it."""
+    rng = np.random.default_rng(11)
+    base = rng.normal(0.6, 0.1, 12)
+    w = np.repeat([0.0, 0.03], 6)
+    common = {"incident_velocity": [1, 5, 7] * 4, "moisture": w, "pair_key": [f"k{i}" for i in range(12)],
+              "cpu_time_s": 1.0, "wall_time_s": 1.0}
+    shift = np.where(w > 0, 0.0, 0.06) + rng.normal(0, 0.001, 12)  # only the dry pairs move
+    rows = pd.concat([pd.DataFrame({**common, "rung": "a", "reference": "a", "e_r": base}),
+                      pd.DataFrame({**common, "rung": "b", "reference": "a", "e_r": base + shift})])
+    table = convergence_table(rows, observables=["e_r"]).query("rung == 'b'").set_index("group")
+    assert list(table.index) == ["all", "V_in=1", "V_in=5", "V_in=7", "w=0", "w=0.03",
+                                 "V_in=1 w=0", "V_in=1 w=0.03", "V_in=5 w=0", "V_in=5 w=0.03",
+                                 "V_in=7 w=0", "V_in=7 w=0.03"]
+    assert table.loc["w=0.03"].n_pairs == 6 and table.loc["w=0.03"].zero_in_ci
+    assert table.loc["w=0"].diff_mean == pytest.approx(shift[:6].mean()) and not table.loc["w=0"].zero_in_ci
+    assert math.isnan(table.loc["w=0"].incident_velocity) and table.loc["V_in=5"].n_pairs == 4
+    assert math.isnan(table.loc["V_in=5"].moisture)
