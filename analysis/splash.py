@@ -243,6 +243,16 @@ def kinetic_energy_j(frame: pd.DataFrame) -> float:
     return float(0.5 * np.sum(frame["mass"] * (frame.vx**2 + frame.vy**2 + frame.vz**2)))
 
 
+def energy_ratio(ke_in_j: float, ke_end_j: float, masses_kg: np.ndarray, rest_speed_m_s: float | None) -> float:
+    """The paper's P = m_in V_in^2 / sum m_i v_i^2 at t_end, or NaN when the grains hold no more kinetic
+    energy than a bed at rest may: every grain at the settling criterion's speed (bed.settle_velocity_m_s),
+    sum m_i v_s^2 / 2, J. Below that the grains are at rest by the paper's own criterion, and what is left
+    is rounding or, once grains sleep, nothing at all: P of such a run is 1e8..1e24 or infinite, set by
+    the integrator, not by the impact."""
+    floor = 0.0 if rest_speed_m_s is None else 0.5 * rest_speed_m_s**2 * float(np.sum(masses_kg))
+    return ke_in_j / ke_end_j if ke_end_j > floor else math.nan
+
+
 def analyse_impact(run_dir: Path, analysis: dict[str, Any] | None = None, full: list | None = None) -> dict[str, Any]:
     """Every per-impact number of the splash, plus its per-ejectum rows under 'ejecta'.
 
@@ -279,7 +289,8 @@ def analyse_impact(run_dir: Path, analysis: dict[str, Any] | None = None, full: 
         "analysis_code": analysis_code_hash(),
         **inc,
         **ejection_summary(ejecta, an["ejection_speed_definition"]),
-        "energy_ratio": (m_in * v_in**2) / (2.0 * ke_end) if ke_end > 0 else math.inf,
+        "energy_ratio": energy_ratio(0.5 * m_in * v_in**2, ke_end, last["mass"].to_numpy(float),
+                                     point.get("bed", {}).get("settle_velocity_m_s")),
         "ke_in_j": 0.5 * m_in * v_in**2,
         "ke_end_j": ke_end,
         "t_end_s": full[-1].timestep * dt,

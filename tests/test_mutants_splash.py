@@ -25,6 +25,7 @@ from analysis.splash import (
     crater,
     ejecta_table,
     ejection_summary,
+    energy_ratio,
     incident_stats,
     kinetic_energy_j,
     surface_after,
@@ -177,9 +178,19 @@ def test_analysis_overrides_apply(tmp_path):
     assert out["n_ej"] == 0 and out["n_left"] == 1  # it rose to 2.5 <d> only
 
 
-def test_nothing_moving_at_the_end_is_an_infinite_energy_ratio(tmp_path):
+def test_nothing_moving_at_the_end_has_no_energy_ratio(tmp_path):
     out = analyse_impact(make_run(tmp_path, at_rest=True))
-    assert out["ke_end_j"] == 0.0 and out["energy_ratio"] == math.inf
+    assert out["ke_end_j"] == 0.0 and math.isnan(out["energy_ratio"])
+
+
+def test_grains_at_rest_by_the_settling_criterion_have_no_energy_ratio():
+    masses = np.array([2.0e-8, 3.0e-8, 5.0e-8])
+    floor = 0.5 * (1.0e-5) ** 2 * masses.sum()  # every grain at the settling speed
+    assert math.isnan(energy_ratio(1.0e-7, 0.9 * floor, masses, 1.0e-5))
+    assert math.isnan(energy_ratio(1.0e-7, floor, masses, 1.0e-5))
+    assert energy_ratio(1.0e-7, 1.1 * floor, masses, 1.0e-5) == pytest.approx(1.0e-7 / (1.1 * floor))
+    assert energy_ratio(1.0e-7, 1.0e-30, masses, None) == pytest.approx(1.0e23)  # no criterion: only 0 is at rest
+    assert math.isnan(energy_ratio(1.0e-7, 0.0, masses, None))
 
 
 def test_a_run_without_pairs_has_no_network_numbers(tmp_path):
