@@ -6,6 +6,7 @@ import functools
 import os
 import shutil
 import subprocess
+import tempfile
 
 from .errors import BinaryMissing
 
@@ -42,15 +43,24 @@ SINGLETON_MPI = {"OMPI_MCA_ess_singleton_isolated": "1"}
 needs no daemon; a user's own setting of the variable wins."""
 
 
-def child_environment() -> dict[str, str]:
-    """The environment one LIGGGHTS process of a campaign starts with."""
-    return {**SINGLETON_MPI, **os.environ}
+def child_environment(mpi_session_base: str | None = None) -> dict[str, str]:
+    """The environment one LIGGGHTS process of a campaign starts with.
+
+    `mpi_session_base` is a directory of this process's own for Open MPI's session files. Without one
+    every singleton uses the same /tmp/ompi.<host>.<uid>/jf.0/1 tree, which the first to exit removes:
+    a run starting then fails in MPI_Init ("A call to mkdir was unable to create the desired directory",
+    no ERROR line; seen once in a CI run of the test suite on 2026-12-18, in a test that starts many
+    short runs two at a time)."""
+    own = {"OMPI_MCA_orte_tmpdir_base": mpi_session_base} if mpi_session_base else {}
+    return {**SINGLETON_MPI, **own, **os.environ}
 
 
 @functools.lru_cache(maxsize=4)
 def version_banner(path: str) -> str:
     try:
-        out = subprocess.run([path, "-log", "none", "-h"], capture_output=True, text=True, timeout=30).stdout
+        with tempfile.TemporaryDirectory(prefix="campaign-mpi-", ignore_cleanup_errors=True) as session:
+            out = subprocess.run([path, "-log", "none", "-h"], capture_output=True, text=True, timeout=30,
+                                 env=child_environment(session)).stdout
     except (OSError, subprocess.TimeoutExpired) as exc:
         return f"unknown ({exc})"
     for line in out.splitlines():

@@ -13,6 +13,7 @@ import select
 import signal
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 from dataclasses import dataclass
@@ -83,11 +84,12 @@ def run_liggghts(run_dir: Path, deck: str, log: str = "log.liggghts") -> Process
     """
     cmd = stdbuf_prefix() + [liggghts_path(), "-in", deck, "-log", log]
     start = time.monotonic()
-    with open(run_dir / "stdout.txt", "wb") as out:
+    with open(run_dir / "stdout.txt", "wb") as out, \
+            tempfile.TemporaryDirectory(prefix="campaign-mpi-", ignore_cleanup_errors=True) as mpi_session:
         with _LIVE_LOCK:
             if _STOPPING.is_set():
                 raise Interrupted("the campaign was interrupted before this run started")
-            proc = subprocess.Popen(cmd, cwd=run_dir, stdout=out, stderr=subprocess.STDOUT, env=child_environment(),
+            proc = subprocess.Popen(cmd, cwd=run_dir, stdout=out, stderr=subprocess.STDOUT, env=child_environment(mpi_session),
                                     stdin=subprocess.DEVNULL, preexec_fn=_die_with_parent, start_new_session=True)
             _LIVE.add(proc)
         try:
