@@ -13,7 +13,7 @@ from pathlib import Path
 import pandas as pd
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
-from matplotlib.ticker import NullFormatter
+from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter
 
 from .convergence import TOLERANCE
 
@@ -51,6 +51,10 @@ def plot_convergence(table: pd.DataFrame, out_path: Path, group: str = "all") ->
             ax.errorbar([x], [y], yerr=[err] if filled else None, fmt=markers[r.rung], ms=6, capsize=3,
                         color=colours[r.rung], mfc=colours[r.rung] if filled else "white")
         ax.set_xscale("log")
+        # 1-2-5 ticks with plain numbers: a study's rungs often span less than a decade of cost, where
+        # decade ticks alone leave the axis unlabelled
+        ax.xaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+        ax.xaxis.set_major_formatter(FormatStrFormatter("%g"))
         ax.xaxis.set_minor_formatter(NullFormatter())
         ax.set_title(LABELS.get(obs, obs))
         ax.set_xlabel("CPU s per impact")
