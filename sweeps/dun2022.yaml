@@ -103,10 +103,10 @@ shortcuts:
   # ringing. Its grains fall asleep 5 ms after the impact, below 3e-3 m/s (a grain that slow cannot rise
   # 1 <d> on its own: that needs sqrt(2 g <d>) = 0.07 m/s). Measured on 30 wet pairs (w = 0.03, V_in 1, 5,
   # 7 m/s, 10 points) against every grain integrated (sweeps/convergence_sleep_speed.yaml, README "Wet
-  # beds' own look"): 0.71x the CPU of the 10 ms look (3.51 against 4.91 s per impact); e_r, N_ej and
-  # V_ej at launch identical in every pair, V_ej at t_end +0.1 +- 0.1%, excavated area +1.1 +- 1.8%,
-  # compression +2.8 +- 3.4%, tension +2.6 +- 2.0% (10 ms: +1.2 +- 0.9%). Dry beds keep the 10 ms look: at 5 ms
-  # their N_ej is +4.3 +- 7.2% and their compression +791%.
+  # beds' own look"): 0.71x the CPU of the 10 ms look (3.51 against 4.91 s per impact); e_r and N_ej
+  # identical in every pair, V_ej at launch in 27 of 30 (0.0% on average), V_ej at t_end +0.1 +- 0.1%,
+  # excavated area +1.1 +- 1.8%, compression +2.8 +- 3.4%, tension +2.6 +- 2.0% (10 ms: +1.2 +- 0.9%).
+  # Dry beds keep the 10 ms look: at 5 ms their N_ej is +4.3 +- 7.2% and their compression +791%.
   wet_sleep_after_impact_s: 0.005
   wet_sleep_speed_m_s: 3.0e-3
   # Later looks (sleep_again_every_s: 0.01) put a dry bed's ringing grains to sleep too: dry impacts 0.81
