@@ -279,6 +279,7 @@ def analyse_impact(run_dir: Path, analysis: dict[str, Any] | None = None, full: 
     motion = _stack(run_dir / DUMP_MOTION, dt, geometry)
     ejecta = ejecta_table(motion, surface, inc_id, h_ej, h_lift, last)
     m_in = float(first.loc[first.id == inc_id, "mass"].iloc[0])
+    ke_in = 0.5 * m_in * v_in**2
     ke_end = kinetic_energy_j(last)
     target = sp["derived"]["target_x_m"]
     crater_window = an["crater_window_diameters"] * dmean
@@ -289,9 +290,9 @@ def analyse_impact(run_dir: Path, analysis: dict[str, Any] | None = None, full: 
         "analysis_code": analysis_code_hash(),
         **inc,
         **ejection_summary(ejecta, an["ejection_speed_definition"]),
-        "energy_ratio": energy_ratio(0.5 * m_in * v_in**2, ke_end, last["mass"].to_numpy(float),
+        "energy_ratio": energy_ratio(ke_in, ke_end, last["mass"].to_numpy(float),
                                      point.get("bed", {}).get("settle_velocity_m_s")),
-        "ke_in_j": 0.5 * m_in * v_in**2,
+        "ke_in_j": ke_in,
         "ke_end_j": ke_end,
         "t_end_s": full[-1].timestep * dt,
         **crater(fine_before, after, target, an["crater_depth_diameters"] * dmean),

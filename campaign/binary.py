@@ -10,7 +10,8 @@ import tempfile
 
 from .errors import BinaryMissing
 
-__all__ = ["BinaryMissing", "child_environment", "liggghts_path", "stdbuf_prefix", "version_banner"]
+__all__ = ["BinaryMissing", "child_environment", "liggghts_path", "private_mpi_session", "stdbuf_prefix",
+           "version_banner"]
 
 INSTALL_HINT = (
     "install it with: sudo apt-get install -y --no-install-recommends liggghts "
@@ -55,10 +56,16 @@ def child_environment(mpi_session_base: str | None = None) -> dict[str, str]:
     return {**SINGLETON_MPI, **own, **os.environ}
 
 
+def private_mpi_session() -> tempfile.TemporaryDirectory:
+    """A directory of one LIGGGHTS process's own for Open MPI's session files (child_environment), removed
+    when the process is done."""
+    return tempfile.TemporaryDirectory(prefix="campaign-mpi-", ignore_cleanup_errors=True)
+
+
 @functools.lru_cache(maxsize=4)
 def version_banner(path: str) -> str:
     try:
-        with tempfile.TemporaryDirectory(prefix="campaign-mpi-", ignore_cleanup_errors=True) as session:
+        with private_mpi_session() as session:
             out = subprocess.run([path, "-log", "none", "-h"], capture_output=True, text=True, timeout=30,
                                  env=child_environment(session)).stdout
     except (OSError, subprocess.TimeoutExpired) as exc:

@@ -203,10 +203,10 @@ def write_convergence(study: Study, ws: Workspace) -> dict[str, Any]:
     labels = {r.name: settings_label(r.settings) for r in study.rungs}
     md = markdown_table(table, labels, order) if not table.empty else "(no pairs yet)\n"
     moistures = [g for g in dict.fromkeys(table.group) if g.startswith("w=")] if not table.empty else []
-    if len(moistures) > 1:  # each moisture on its own: a shortcut may act on wet beds only
-        md += "".join(f"\n{g}:\n\n" + markdown_table(table, labels, order, group=g) for g in moistures)
+    per_moisture = moistures if len(moistures) > 1 else []  # a shortcut may act on wet beds only
+    md += "".join(f"\n{g}:\n\n" + markdown_table(table, labels, order, group=g) for g in per_moisture)
     (ws.tables_dir / "convergence.md").write_text(md)
     figure = plot_convergence(table, ws.figures_dir / "convergence.png") if not table.empty else None
-    for group in moistures if len(moistures) > 1 else []:
+    for group in per_moisture:
         plot_convergence(table, ws.figures_dir / f"convergence_{group.replace('=', '')}.png", group=group)
     return {"table": table, "markdown": md, "figure": figure, "beds_markdown": beds_md}

@@ -13,13 +13,12 @@ import select
 import signal
 import subprocess
 import sys
-import tempfile
 import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from .binary import child_environment, liggghts_path, stdbuf_prefix
+from .binary import child_environment, liggghts_path, private_mpi_session, stdbuf_prefix
 from .errors import Interrupted
 
 _PR_SET_PDEATHSIG = 1
@@ -84,8 +83,7 @@ def run_liggghts(run_dir: Path, deck: str, log: str = "log.liggghts") -> Process
     """
     cmd = stdbuf_prefix() + [liggghts_path(), "-in", deck, "-log", log]
     start = time.monotonic()
-    with open(run_dir / "stdout.txt", "wb") as out, \
-            tempfile.TemporaryDirectory(prefix="campaign-mpi-", ignore_cleanup_errors=True) as mpi_session:
+    with open(run_dir / "stdout.txt", "wb") as out, private_mpi_session() as mpi_session:
         with _LIVE_LOCK:
             if _STOPPING.is_set():
                 raise Interrupted("the campaign was interrupted before this run started")
