@@ -18,6 +18,7 @@ import yaml
 from campaign.spec import read_yaml
 
 from .conftest import ROOT, SWEEPS
+from .signalling import impacts_done, liggghts_gone, signal_while_an_impact_runs
 
 pytestmark = pytest.mark.liggghts
 
@@ -141,18 +142,6 @@ def _slow_sweep(tmp_path: Path) -> Path:
     return path
 
 
-def _liggghts_in(ws: Path) -> list[int]:
-    pids = []
-    for proc in Path("/proc").iterdir():
-        if proc.name.isdigit():
-            try:
-                if Path(os.readlink(proc / "cwd")).is_relative_to(ws):
-                    pids.append(int(proc.name))
-            except OSError:
-                pass
-    return pids
-
-
 def test_sigkill_mid_campaign_then_resume(tmp_path):
     sweep, ws = _slow_sweep(tmp_path), tmp_path / "ws"
     proc = subprocess.Popen([sys.executable, "-m", "campaign.cli", "run", str(sweep), "--workspace", str(ws),
@@ -173,7 +162,7 @@ def test_sigkill_mid_campaign_then_resume(tmp_path):
     in_flight = [k for k, v in killed.items() if v["state"] == "running"]
     finished = {k: v["finished"] for k, v in killed.items() if v["state"] == "done"}
     assert in_flight and finished
-    assert _liggghts_gone(ws), "LIGGGHTS outlived the killed campaign"
+    assert liggghts_gone(ws), "LIGGGHTS outlived the killed campaign"
 
     resumed = campaign("run", str(sweep), "--workspace", str(ws), "-j", "2")
     assert resumed.returncode == 0, resumed.stderr
@@ -207,14 +196,6 @@ def test_failed_run_records_liggghts_error_and_others_finish(tmp_path):
     assert status.returncode == 1 and "ERROR: Invalid fix style" in status.stdout
 
 
-def _liggghts_gone(ws: Path, within_s: float = 10.0) -> bool:
-    """No LIGGGHTS of this workspace left, waiting a moment: a loaded machine reaps children late."""
-    gone_by = time.monotonic() + within_s
-    while _liggghts_in(ws) and time.monotonic() < gone_by:
-        time.sleep(0.1)
-    return _liggghts_in(ws) == []
-
-
 def test_ctrl_c_stops_the_campaign_and_its_liggghts(tmp_path):
     sweep, ws = _slow_sweep(tmp_path), tmp_path / "ws"
     # as a campaign in a terminal's foreground: SIGINT at its default, even when pytest itself was started
@@ -222,19 +203,12 @@ def test_ctrl_c_stops_the_campaign_and_its_liggghts(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "campaign.cli", "run", str(sweep), "--workspace", str(ws),
                              "-j", "2"], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    deadline = time.monotonic() + 300
-    while time.monotonic() < deadline:
-        cases = [json.loads(p.read_text())["state"] for p in ws.glob("impacts/*/status.json")]
-        if "running" in cases:
-            break
-        time.sleep(0.05)
-    proc.send_signal(signal.SIGINT)
+    signal_while_an_impact_runs(proc, ws, signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     assert "interrupted" in err
-    assert _liggghts_gone(ws)
-    unfinished = [k for k, v in statuses(ws).items() if v["state"] != "done"]
-    assert unfinished  # the interrupted runs are not claimed as done
+    assert liggghts_gone(ws)
+    assert impacts_done(ws) < 6  # the campaign stopped: the killed runs are not claimed as done
     resumed = campaign("run", str(sweep), "--workspace", str(ws), "-j", "2")
     assert resumed.returncode == 0, resumed.stderr
     assert len(pd.read_csv(ws / "tables" / "runs.csv")) == 6

@@ -12,7 +12,6 @@ import shutil
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pandas as pd
@@ -23,6 +22,7 @@ from analysis.tables import COST_COLUMNS
 from campaign.spec import read_yaml
 
 from .conftest import ROOT, SWEEPS
+from .signalling import impacts_done, signal_while_an_impact_runs, wait_for_an_impact_liggghts
 
 pytestmark = pytest.mark.liggghts
 
@@ -77,26 +77,15 @@ def start(sweep: Path, ws: Path) -> subprocess.Popen:
                             cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
 
-def wait_for_a_running_impact(ws: Path, timeout: float = 300) -> None:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        states = [json.loads(p.read_text()).get("state") for p in ws.glob("impacts/*/status.json")]
-        if "running" in states:
-            return
-        time.sleep(0.05)
-    pytest.fail("no impact was ever seen running")
-
-
 @pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM, signal.SIGHUP], ids=["SIGKILL", "SIGTERM", "SIGHUP"])
 def test_a_signalled_campaign_resumes_to_the_uninterrupted_tables(tmp_path, slow_sweep, reference, sig):
     ws = tmp_path / "ws"
     proc = start(slow_sweep, ws)
-    wait_for_a_running_impact(ws)
-    proc.send_signal(sig)
+    signal_while_an_impact_runs(proc, ws, sig)
     _, err = proc.communicate(timeout=120)
     if sig != signal.SIGKILL:
         assert proc.returncode == 130 and "interrupted" in err, err
-    assert any(v["state"] != "done" for v in statuses(ws).values())
+    assert impacts_done(ws) < 8  # stopped before its end: 2 speeds x dry/wet x 2 repeats
     resumed = campaign("run", str(slow_sweep), "--workspace", str(ws), "-j", "2")
     assert resumed.returncode == 0, resumed.stderr
     assert_as_uninterrupted(ws, reference)
@@ -105,7 +94,7 @@ def test_a_signalled_campaign_resumes_to_the_uninterrupted_tables(tmp_path, slow
 def test_a_second_campaign_on_the_same_workspace_is_refused(tmp_path, slow_sweep, reference):
     ws = tmp_path / "ws"
     first = start(slow_sweep, ws)
-    wait_for_a_running_impact(ws)
+    wait_for_an_impact_liggghts(first, ws)
     second = campaign("run", str(slow_sweep), "--workspace", str(ws))
     assert second.returncode == 3 and "another campaign process is using this workspace" in second.stderr
     _, err = first.communicate(timeout=300)
