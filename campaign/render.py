@@ -150,6 +150,7 @@ def bed_context(bed: BedRun, num: DerivedNumerics | None = None) -> dict[str, An
     mean_mass = physics.grain_mass_kg(g["diameter_mean_m"], g["density_kg_m3"], point["shortcuts"]["geometry"])
     relax = bed.parent is not None
     cooling_time = b["relax_cooling_time_s"] if relax else b["cooling_time_s"]
+    rest_speed = b["relax_velocity_m_s"] if relax and b.get("relax_velocity_m_s") is not None else b["settle_velocity_m_s"]
     stages = []
     if relax:
         parent_e = derive_numerics(bed.parent.point).youngs_modulus_pa
@@ -162,7 +163,7 @@ def bed_context(bed: BedRun, num: DerivedNumerics | None = None) -> dict[str, An
         "seed": bed.seed,
         "n_grains": g["count"],
         "settle": {
-            "velocity_m_s": b["settle_velocity_m_s"],
+            "velocity_m_s": rest_speed,
             "max_time_s": b["settle_max_time_s"],
             "cooling_time_s": cooling_time,
             "cooling_gamma_kg_s": mean_mass / cooling_time,

@@ -101,6 +101,26 @@ def test_relaxation_drags_share_one_base_bed(sweep_dict):
     assert relaxed[0] and not relaxed[0] & relaxed[1]
 
 
+def test_a_relaxation_rests_at_its_own_speed_and_the_dropped_bed_at_the_papers(sweep_dict):
+    soft = {"bed.settle_youngs_modulus_pa": 5.0e6, "numerics.stiffness_policy": "max_overlap",
+            "numerics.max_overlap_fraction": 0.1, "bed.settle_velocity_m_s": 1.0e-5}
+    paper, loose = _plan(sweep_dict, **soft), _plan(sweep_dict, **soft, **{"bed.relax_velocity_m_s": 3.0e-4})
+    bases = [{b.id for b in p.beds if b.parent is None} for p in (paper, loose)]
+    assert bases[0] == bases[1]  # one drop, shared: the base bed does not relax
+    assert not {b.id for b in paper.beds if b.parent} & {b.id for b in loose.beds if b.parent}
+    for bed in loose.beds:
+        ctx = bed_context(bed)
+        speed = 3.0e-4 if bed.parent is not None else 1.0e-5
+        assert ctx["settle"]["velocity_m_s"] == speed, bed.id
+        deck = render("bed.in.j2", ctx)
+        assert deck.count(f'if "${{vmax}} < {speed:g}"') == 2 + len(ctx["settle"]["stiffness_stages"])
+    assert {b.point["liquid"]["moisture"] > 0 for b in loose.beds if b.parent is not None} == {False, True}
+    # unset, the relaxations rest where the drop does, and no id changes
+    unset = _plan(sweep_dict, **soft, **{"bed.relax_velocity_m_s": None})
+    assert [b.id for b in unset.beds] == [b.id for b in paper.beds]
+    assert all(bed_context(b)["settle"]["velocity_m_s"] == 1.0e-5 for b in unset.beds)
+
+
 def test_time_step_skin_freezing_and_flight_share_the_beds(sweep_dict):
     base = {b.id for b in _plan(sweep_dict).beds}
     for key, value in [("numerics.timestep_fraction", 0.2), ("numerics.neighbor_skin_diameters", 1.0),
