@@ -237,6 +237,18 @@ def steps_for(duration_s: float, timestep_s: float) -> int:
     return max(1, math.ceil(duration_s / timestep_s - 1e-9))
 
 
+def relaxation_rest_speed_m_s(point: dict[str, Any]) -> float:
+    """The speed below which a bed made from a parent bed is at rest, m/s: a wet bed's own
+    (bed.wet_relax_velocity_m_s), else every relaxation's (bed.relax_velocity_m_s), else the dropped
+    bed's (bed.settle_velocity_m_s)."""
+    b = point["bed"]
+    own = b.get("wet_relax_velocity_m_s") if point["liquid"]["moisture"] > 0 else None
+    for speed in (own, b.get("relax_velocity_m_s")):
+        if speed is not None:
+            return speed
+    return b["settle_velocity_m_s"]
+
+
 WET_SLEEP_FIELDS = {"sleep_after_impact_s": "wet_sleep_after_impact_s", "sleep_speed_m_s": "wet_sleep_speed_m_s"}
 """Each sleep setting and the field that overrides it on a wet bed."""
 

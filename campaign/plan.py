@@ -19,6 +19,9 @@ from .identity import derived_seed, point_id
 from .runs import BedRun, ImpactRun
 from .spec import SECTIONS, Sweep
 
+DRY_UNUSED_BED_FIELDS = ("wet_preparation", "wet_relax_velocity_m_s")
+"""Bed settings only a wet bed uses: a dry point drops them, so setting them re-keys no dry bed or impact."""
+
 BED_SECTIONS = ("grains", "material", "bed", "liquid", "numerics", "shortcuts")
 """Settings a settled bed depends on (the impact, output and analysis blocks do not shape it)."""
 
@@ -102,7 +105,7 @@ def _resolve(point: dict[str, dict[str, Any]], largest_velocity: float) -> dict[
     """
     if point["liquid"]["moisture"] == 0:
         point["liquid"] = {"moisture": 0.0}
-        point["bed"] = {k: v for k, v in point["bed"].items() if k != "wet_preparation"}
+        point["bed"] = {k: v for k, v in point["bed"].items() if k not in DRY_UNUSED_BED_FIELDS}
         point["shortcuts"] = {k: v for k, v in point["shortcuts"].items() if k not in WET_SLEEP_FIELDS.values()}
     if point["numerics"]["characteristic_velocity_m_s"] is None:
         point["numerics"]["characteristic_velocity_m_s"] = largest_velocity
@@ -139,7 +142,7 @@ def settle_velocity_m_s(point: dict[str, dict[str, Any]]) -> float:
     return point["numerics"]["characteristic_velocity_m_s"] if own is None else own
 
 
-BASE_BED_UNUSED_FIELDS = ("wet_preparation", "relax_cooling_time_s", "relax_velocity_m_s")
+BASE_BED_UNUSED_FIELDS = (*DRY_UNUSED_BED_FIELDS, "relax_cooling_time_s", "relax_velocity_m_s")
 """Bed settings a base bed, dropped dry and never relaxed, does not use: rungs that differ only in
 them share one base bed (one drop, one packing) instead of dropping the same grains again."""
 
@@ -182,7 +185,7 @@ def _add_bed(beds: dict[str, BedRun], sweep: Sweep, bed_index: int, point: dict[
     if wet and point["bed"].get("wet_preparation") == "relax_dry":
         dry = {s: dict(b) for s, b in point.items()}
         dry["liquid"] = {"moisture": 0.0}
-        dry["bed"] = {k: v for k, v in dry["bed"].items() if k != "wet_preparation"}
+        dry["bed"] = {k: v for k, v in dry["bed"].items() if k not in DRY_UNUSED_BED_FIELDS}
         parent = beds[_add_bed(beds, sweep, bed_index, dry)]
     elif not wet and settle_e is not None and point["numerics"] != settle_point(point)["numerics"]:
         parent = beds[_add_bed(beds, sweep, bed_index, settle_point(point))]

@@ -18,7 +18,14 @@ import numpy as np
 
 from . import physics
 from .bedgen import loose_packing_height_m
-from .derive import DerivedNumerics, derive_numerics, sleep_settings, smallest_contact_time_s, steps_for
+from .derive import (
+    DerivedNumerics,
+    derive_numerics,
+    relaxation_rest_speed_m_s,
+    sleep_settings,
+    smallest_contact_time_s,
+    steps_for,
+)
 from .liquid import capillary_block
 
 if TYPE_CHECKING:
@@ -150,7 +157,7 @@ def bed_context(bed: BedRun, num: DerivedNumerics | None = None) -> dict[str, An
     mean_mass = physics.grain_mass_kg(g["diameter_mean_m"], g["density_kg_m3"], point["shortcuts"]["geometry"])
     relax = bed.parent is not None
     cooling_time = b["relax_cooling_time_s"] if relax else b["cooling_time_s"]
-    rest_speed = b["relax_velocity_m_s"] if relax and b.get("relax_velocity_m_s") is not None else b["settle_velocity_m_s"]
+    rest_speed = relaxation_rest_speed_m_s(point) if relax else b["settle_velocity_m_s"]
     stages = []
     if relax:
         parent_e = derive_numerics(bed.parent.point).youngs_modulus_pa

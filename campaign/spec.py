@@ -129,6 +129,12 @@ class Bed(Section):
         "creeping at 1e-5 to 1e-3 m/s, slower than impacts put grains to sleep "
         "(shortcuts.sleep_speed_m_s). null: settle_velocity_m_s",
     )
+    wet_relax_velocity_m_s: axis(Num, gt=0) | None = Field(
+        None,
+        description="shortcut: on a wet bed made from its dry parent (wet_preparation relax_dry), the speed "
+        "below which the wetting relaxation ends, m/s, instead of relax_velocity_m_s; the dry beds keep "
+        "theirs. null: relax_velocity_m_s",
+    )
     settle_max_time_s: axis(Num, gt=0) = Field(
         2.0, description="simulated time after which an unsettled bed is a failed run, s"
     )
@@ -389,7 +395,7 @@ RUNG_PHYSICAL_AXES = ("impact.incident_velocity_m_s", "liquid.moisture", "impact
 """Physical settings a convergence rung may restrict (to run an expensive rung on fewer points)."""
 
 RUNG_BED_FIELDS = ("settle_youngs_modulus_pa", "settle_characteristic_velocity_m_s", "settle_timestep_fraction",
-                   "relax_cooling_time_s", "relax_velocity_m_s",
+                   "relax_cooling_time_s", "relax_velocity_m_s", "wet_relax_velocity_m_s",
                    "cooling_time_s", "drop_height_diameters", "drop_time_factor", "settle_velocity_m_s")
 """Bed-preparation settings a rung may change: how a bed is made, not what it is made of."""
 

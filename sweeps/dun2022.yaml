@@ -44,6 +44,17 @@ bed:
   # impact points per preparation at 5 m/s, dry (sweeps/convergence_beds_points.yaml) it raises e_r
   # by +0.117 [0.036, 0.198] (+21%) and lowers P by 24% and the crater area by 44%: the beds stay at t_c/10.
   settle_timestep_fraction: 0.1
+  # Cost cut (bed preparation): a wetted bed is at rest below 3e-4 m/s. The drop and the dry beds keep the
+  # paper's 1e-5 m/s; the wetting relaxation ends once every grain is slower than 3e-4 m/s, under the
+  # slowest speed an impact puts grains to sleep at (1e-3 m/s). What it cuts is one or a few grains
+  # creeping at 1e-4 to 1e-3 m/s as their bridges pull them into a new pocket: 1/3 of the wetting
+  # relaxation's steps (79,501 against 26,748 on the 5 seeds at w = 0.03). Measured on 70 paired impacts
+  # on those beds (V_in 1..7 m/s, 10 points; sweeps/convergence_relax_velocity.yaml, README "Wet beds at
+  # rest sooner"): e_r identical, N_ej -1.6 +- 3.1%, V_ej at launch +0.6 +- 1.1%, every other reading and
+  # the crater and force network within their intervals; porosity, coordination, roughness and depth
+  # within 0.1%. The same cut on the dry beds (relax_velocity_m_s: 3e-4) moved their N_ej by +1.7 +- 1.7%
+  # and V_ej at launch by -1.3 +- 1.3% (70 pairs): not taken.
+  wet_relax_velocity_m_s: 3.0e-4
 
 impact:
   incident_velocity_m_s: [1, 2, 3, 4, 5, 6, 7]

@@ -121,6 +121,24 @@ def test_a_relaxation_rests_at_its_own_speed_and_the_dropped_bed_at_the_papers(s
     assert all(bed_context(b)["settle"]["velocity_m_s"] == 1.0e-5 for b in unset.beds)
 
 
+def test_a_wet_bed_may_rest_at_its_own_speed_and_no_dry_run_is_rekeyed(sweep_dict):
+    soft = {"bed.settle_youngs_modulus_pa": 5.0e6, "numerics.stiffness_policy": "max_overlap",
+            "numerics.max_overlap_fraction": 0.1, "bed.settle_velocity_m_s": 1.0e-5}
+    paper, wet_own = _plan(sweep_dict, **soft), _plan(sweep_dict, **soft, **{"bed.wet_relax_velocity_m_s": 3.0e-4})
+    dry = [({b.id for b in p.beds if b.point["liquid"]["moisture"] == 0},
+            {r.id for r in p.impacts if r.moisture == 0}) for p in (paper, wet_own)]
+    assert dry[0] == dry[1]  # the drop and the dry relaxation, and every dry impact, are shared
+    for bed in wet_own.beds:
+        wet = bed.point["liquid"]["moisture"] > 0
+        assert bed_context(bed)["settle"]["velocity_m_s"] == (3.0e-4 if wet else 1.0e-5), bed.id
+    assert {r.id for r in wet_own.impacts if r.moisture > 0}.isdisjoint({r.id for r in paper.impacts})
+    # a wet bed's own speed wins over every relaxation's; without it, the shared one holds
+    both = _plan(sweep_dict, **soft, **{"bed.relax_velocity_m_s": 1.0e-3, "bed.wet_relax_velocity_m_s": 3.0e-4})
+    speeds = {(b.parent is None, b.point["liquid"]["moisture"] > 0): bed_context(b)["settle"]["velocity_m_s"]
+              for b in both.beds}
+    assert speeds == {(True, False): 1.0e-5, (False, False): 1.0e-3, (False, True): 3.0e-4}
+
+
 def test_time_step_skin_freezing_and_flight_share_the_beds(sweep_dict):
     base = {b.id for b in _plan(sweep_dict).beds}
     for key, value in [("numerics.timestep_fraction", 0.2), ("numerics.neighbor_skin_diameters", 1.0),
