@@ -243,14 +243,26 @@ def kinetic_energy_j(frame: pd.DataFrame) -> float:
     return float(0.5 * np.sum(frame["mass"] * (frame.vx**2 + frame.vy**2 + frame.vz**2)))
 
 
-def energy_ratio(ke_in_j: float, ke_end_j: float, masses_kg: np.ndarray, rest_speed_m_s: float | None) -> float:
-    """The paper's P = m_in V_in^2 / sum m_i v_i^2 at t_end, or NaN when the grains hold no more kinetic
-    energy than a bed at rest may: every grain at the settling criterion's speed (bed.settle_velocity_m_s),
-    sum m_i v_s^2 / 2, J. Below that the grains are at rest by the paper's own criterion, and what is left
-    is rounding or, once grains sleep, nothing at all: P of such a run is 1e8..1e24 or infinite, set by
-    the integrator, not by the impact."""
-    floor = 0.0 if rest_speed_m_s is None else 0.5 * rest_speed_m_s**2 * float(np.sum(masses_kg))
-    return ke_in_j / ke_end_j if ke_end_j > floor else math.nan
+def energy_ratio(ke_in_j: float, ke_end_j: float, speeds_m_s: np.ndarray, rest_speed_m_s: float | None) -> float:
+    """The paper's P = m_in V_in^2 / sum m_i v_i^2 at t_end, or NaN when the bed is at rest then: no grain
+    faster than the run's own speed at rest (`rest_speed_m_s`, m/s: the speed below which the impact put
+    grains to sleep, or the paper's settling criterion in a run where none sleeps). What such a bed still
+    holds is a grain creeping or rounding, or once grains sleep nothing at all: P of such a run is 1e5..1e24
+    or infinite, set by what is left over, not by the impact. None: only a bed holding no energy is at rest."""
+    if ke_end_j <= 0.0:
+        return math.nan
+    if rest_speed_m_s is not None and (len(speeds_m_s) == 0 or float(np.max(speeds_m_s)) <= rest_speed_m_s):
+        return math.nan
+    return ke_in_j / ke_end_j
+
+
+def rest_speed_m_s(statepoint: dict[str, Any]) -> float | None:
+    """The speed below which a run's grains are at rest, m/s: the speed its impact put grains to sleep at
+    (shortcuts.sleep_speed_m_s as the run used it), else the bed's settling criterion."""
+    shortcuts = statepoint.get("shortcuts") or {}
+    if shortcuts.get("sleep_after_impact_s") is not None and shortcuts.get("sleep_speed_m_s") is not None:
+        return shortcuts["sleep_speed_m_s"]
+    return statepoint["point"].get("bed", {}).get("settle_velocity_m_s")
 
 
 def analyse_impact(run_dir: Path, analysis: dict[str, Any] | None = None, full: list | None = None) -> dict[str, Any]:
@@ -290,8 +302,8 @@ def analyse_impact(run_dir: Path, analysis: dict[str, Any] | None = None, full: 
         "analysis_code": analysis_code_hash(),
         **inc,
         **ejection_summary(ejecta, an["ejection_speed_definition"]),
-        "energy_ratio": energy_ratio(ke_in, ke_end, last["mass"].to_numpy(float),
-                                     point.get("bed", {}).get("settle_velocity_m_s")),
+        "energy_ratio": energy_ratio(ke_in, ke_end, np.sqrt(last.vx**2 + last.vy**2 + last.vz**2).to_numpy(float),
+                                     rest_speed_m_s(sp)),
         "ke_in_j": ke_in,
         "ke_end_j": ke_end,
         "t_end_s": full[-1].timestep * dt,

@@ -28,6 +28,7 @@ from analysis.splash import (
     energy_ratio,
     incident_stats,
     kinetic_energy_j,
+    rest_speed_m_s,
     surface_after,
 )
 from analysis.surface import surface_profile
@@ -183,14 +184,24 @@ def test_nothing_moving_at_the_end_has_no_energy_ratio(tmp_path):
     assert out["ke_end_j"] == 0.0 and math.isnan(out["energy_ratio"])
 
 
-def test_grains_at_rest_by_the_settling_criterion_have_no_energy_ratio():
-    masses = np.array([2.0e-8, 3.0e-8, 5.0e-8])
-    floor = 0.5 * (1.0e-5) ** 2 * masses.sum()  # every grain at the settling speed
-    assert math.isnan(energy_ratio(1.0e-7, 0.9 * floor, masses, 1.0e-5))
-    assert math.isnan(energy_ratio(1.0e-7, floor, masses, 1.0e-5))
-    assert energy_ratio(1.0e-7, 1.1 * floor, masses, 1.0e-5) == pytest.approx(1.0e-7 / (1.1 * floor))
-    assert energy_ratio(1.0e-7, 1.0e-30, masses, None) == pytest.approx(1.0e23)  # no criterion: only 0 is at rest
-    assert math.isnan(energy_ratio(1.0e-7, 0.0, masses, None))
+def test_a_bed_at_rest_by_the_runs_own_speed_has_no_energy_ratio():
+    creeping = np.array([1.0e-4, 2.9e-3, 0.0])  # m/s: the fastest grain just under a wet bed's sleep speed
+    assert math.isnan(energy_ratio(1.0e-7, 1.0e-14, creeping, 3.0e-3))
+    assert math.isnan(energy_ratio(1.0e-7, 1.0e-14, np.array([3.0e-3]), 3.0e-3))  # at the speed: at rest
+    moving = np.array([1.0e-4, 3.1e-3])
+    assert energy_ratio(1.0e-7, 1.0e-14, moving, 3.0e-3) == pytest.approx(1.0e7)
+    assert energy_ratio(1.0e-7, 1.0e-30, creeping, None) == pytest.approx(1.0e23)  # no criterion: only 0 is at rest
+    assert math.isnan(energy_ratio(1.0e-7, 0.0, moving, None))
+    assert math.isnan(energy_ratio(1.0e-7, 1.0e-9, np.array([]), 3.0e-3))
+
+
+def test_the_speed_at_rest_is_the_impacts_sleep_speed_else_the_settling_criterion():
+    point = {"bed": {"settle_velocity_m_s": 1.0e-5}}
+    asleep = {"point": point, "shortcuts": {"sleep_after_impact_s": 0.005, "sleep_speed_m_s": 3.0e-3}}
+    awake = {"point": point, "shortcuts": {"sleep_after_impact_s": None, "sleep_speed_m_s": 1.0e-3}}
+    assert rest_speed_m_s(asleep) == 3.0e-3
+    assert rest_speed_m_s(awake) == 1.0e-5 and rest_speed_m_s({"point": point}) == 1.0e-5
+    assert rest_speed_m_s({"point": {}}) is None
 
 
 def test_a_run_without_pairs_has_no_network_numbers(tmp_path):

@@ -299,8 +299,9 @@ def fig07_energy_ratio(summary: pd.DataFrame, out_path: Path | str, d_mean_m: fl
     """Paper Fig. 7: energy ratio P = m_in V_in^2 / sum_i m_i V_i^2 (kinetic energy of the
     incident grain before the impact over that of all grains at the end) against V_in, per w.
     P > 1 measures the dissipation; the paper finds wet beds dissipate more at low V_in and
-    less at high V_in (the incident grain bounces off the harder wet surface).  Impacts in which
-    nothing moves at t_end have no P (analysis.splash.energy_ratio) and do not enter the mean: they
+    less at high V_in (the incident grain bounces off the harder wet surface).  Impacts whose bed
+    is at rest at t_end (no grain faster than the run's speed at rest) have no P
+    (analysis.splash.energy_ratio) and do not enter the mean: they
     are the most dissipative ones, so a mean over fewer impacts than the case has is a low one.  Top
     axis: V_in/sqrt(g<d>) as in the paper."""
     return plot_vs_velocity(summary, "energy_ratio", out_path, d_mean_m=d_mean_m)
