@@ -15,15 +15,28 @@ ROOT = Path(__file__).resolve().parent.parent
 SWEEPS = ROOT / "sweeps"
 
 
-def slurm_up() -> bool:
-    """A SLURM controller answers here (sinfo lists a usable node)."""
+def slurm_state() -> str:
+    """The node states sinfo prints ('' when no SLURM controller answers)."""
     if shutil.which("sinfo") is None:
-        return False
+        return ""
     try:
-        out = subprocess.run(["sinfo", "-h", "-o", "%t"], capture_output=True, text=True, timeout=15).stdout
+        return subprocess.run(["sinfo", "-h", "-o", "%t"], capture_output=True, text=True, timeout=15).stdout.strip()
     except (OSError, subprocess.TimeoutExpired):
-        return False
-    return any(s.strip() in ("idle", "mix", "alloc") for s in out.splitlines())
+        return ""
+
+
+def slurm_up(wait_s: float = 0.0) -> bool:
+    """A SLURM controller answers here and lists a usable node, within `wait_s` seconds: a node still
+    completing another test's cancelled or over-time job shows 'comp' for a while, then 'idle'."""
+    import time
+
+    give_up = time.monotonic() + wait_s
+    while True:
+        if any(s.strip() in ("idle", "mix", "alloc") for s in slurm_state().splitlines()):
+            return True
+        if time.monotonic() >= give_up:
+            return False
+        time.sleep(2.0)
 
 
 IN_CI = os.environ.get("CI", "").lower() == "true"

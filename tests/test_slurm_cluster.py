@@ -20,7 +20,7 @@ import yaml
 
 from campaign.spec import read_yaml
 
-from .conftest import IN_CI, ROOT, SWEEPS, slurm_up
+from .conftest import IN_CI, ROOT, SWEEPS, slurm_state, slurm_up
 
 pytestmark = [pytest.mark.liggghts, pytest.mark.slurm]
 
@@ -29,9 +29,10 @@ COMPARED = ["case_id", "run_id", "e_r", "n_ej", "v_ej", "energy_ratio"]
 
 @pytest.fixture(autouse=True)
 def cluster():
-    if not slurm_up():
+    if not slurm_up(wait_s=180.0 if IN_CI else 0.0):
         if IN_CI:
-            pytest.fail("CI=true but no SLURM cluster answers (.ci/run starts one with make slurm-up)")
+            pytest.fail("CI=true but no SLURM cluster answers with a usable node within 180 s (.ci/run starts "
+                        f"one with make slurm-up); sinfo says {slurm_state()!r}")
         pytest.skip("no SLURM cluster answers here (make slurm-up starts one)")
 
 
