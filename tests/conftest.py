@@ -86,10 +86,16 @@ def smoke_campaign(tmp_path_factory):
     return ws, done
 
 
+def statuses(ws: Path, runs: str = "*") -> dict[str, dict]:
+    """Every run's status.json in a workspace, by run id (`runs`: "beds", "impacts" or "*" for both)."""
+    import json
+
+    return {p.parent.name: json.loads(p.read_text()) for p in ws.glob(f"{runs}/*/status.json")}
+
+
 def run_single_impact(sweep: dict, tmp_path: Path, timeout_s: float = 600) -> Path:
     """Run a one-impact sweep (a dict) through the CLI in a workspace under tmp_path; every run must end
     done. Returns that impact's folder."""
-    import json
     import sys
 
     import yaml
@@ -100,7 +106,7 @@ def run_single_impact(sweep: dict, tmp_path: Path, timeout_s: float = 600) -> Pa
     done = subprocess.run([sys.executable, "-m", "campaign.cli", "run", str(path), "--workspace", str(ws), "-j", "1"],
                           cwd=ROOT, capture_output=True, text=True, timeout=timeout_s)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
-    states = {p.parent.name: json.loads(p.read_text()) for p in ws.glob("*/*/status.json")}
+    states = statuses(ws)
     assert states and all(s["state"] == "done" for s in states.values()), states
     (run_dir,) = list((ws / "impacts").iterdir())
     return run_dir

@@ -17,7 +17,7 @@ import yaml
 
 from campaign.spec import read_yaml
 
-from .conftest import ROOT, SWEEPS
+from .conftest import ROOT, SWEEPS, statuses
 from .signalling import impacts_done, liggghts_gone, signal_while_an_impact_runs
 
 pytestmark = pytest.mark.liggghts
@@ -26,10 +26,6 @@ pytestmark = pytest.mark.liggghts
 def campaign(*args: str, env: dict | None = None, **kw) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "campaign.cli", *args], cwd=ROOT, capture_output=True,
                           text=True, env={**os.environ, **(env or {})}, timeout=600, **kw)
-
-
-def statuses(ws: Path) -> dict[str, dict]:
-    return {p.parent.name: json.loads(p.read_text()) for p in ws.glob("*/*/status.json")}
 
 
 @pytest.fixture

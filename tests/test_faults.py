@@ -21,7 +21,7 @@ import yaml
 from analysis.tables import COST_COLUMNS
 from campaign.spec import read_yaml
 
-from .conftest import ROOT, SWEEPS
+from .conftest import ROOT, SWEEPS, statuses
 from .signalling import impacts_done, signal_while_an_impact_runs, wait_for_an_impact_liggghts
 
 pytestmark = pytest.mark.liggghts
@@ -66,10 +66,6 @@ def runs_of(ws: Path) -> pd.DataFrame:
 
 def assert_as_uninterrupted(ws: Path, reference: pd.DataFrame) -> None:
     pd.testing.assert_frame_equal(runs_of(ws), reference)
-
-
-def statuses(ws: Path) -> dict[str, dict]:
-    return {p.parent.name: json.loads(p.read_text()) for p in ws.glob("*/*/status.json")}
 
 
 def start(sweep: Path, ws: Path) -> subprocess.Popen:

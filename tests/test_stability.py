@@ -8,7 +8,6 @@ runs; and a run that blows up anyway is failed with its reason and left out of t
 
 from __future__ import annotations
 
-import json
 import math
 import re
 from pathlib import Path
@@ -27,7 +26,7 @@ from campaign.process import run_liggghts
 from campaign.render import base_context, environment, render
 from campaign.spec import parse_sweep, read_yaml
 
-from .conftest import SWEEPS
+from .conftest import SWEEPS, statuses
 
 pytestmark = pytest.mark.liggghts
 
@@ -50,13 +49,9 @@ def run_sweep(tmp_path: Path, data: dict, *extra: str) -> tuple[int, Path]:
     return main(["run", str(path), "--workspace", str(ws), "-j", "2", *extra]), ws
 
 
-def statuses(ws: Path) -> dict[str, dict]:
-    return {p.parent.name: json.loads(p.read_text()) for p in ws.glob("impacts/*/status.json")}
-
-
 def assert_physical(ws: Path) -> pd.DataFrame:
     """Every impact done and healthy by the tool's own checks, and physically sane."""
-    states = statuses(ws)
+    states = statuses(ws, "impacts")
     assert states and all(s["state"] == "done" for s in states.values()), states
     runs = pd.read_csv(ws / "tables" / "runs.csv")
     assert len(runs) == len(states)
@@ -254,7 +249,7 @@ def test_a_run_that_blows_up_is_failed_with_its_reason_and_left_out(tmp_path, mo
     data["extra_cases"] = []
     code, ws = run_sweep(tmp_path, data)
     assert code == 1
-    states = statuses(ws)
+    states = statuses(ws, "impacts")
     failed = [s for s in states.values() if s["state"] == "failed"]
     assert len(failed) == 1
     assert failed[0]["reason"] in {"energy_growth", "lost_atoms", "not_finite", "left_plane", "liggghts_error"}
