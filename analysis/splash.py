@@ -154,7 +154,7 @@ def ejecta_table(motion: pd.DataFrame, surface: SurfaceProfile, incident_id: int
     if final is not None:  # grains at rest are not in the motion dump: use the last full snapshot
         f = final.set_index("id").reindex(table.index)
         h_end = f.z.to_numpy() - surface.at(f.x.to_numpy())
-        table["speed_t_end_m_s"] = np.sqrt(f.vx**2 + f.vy**2 + f.vz**2).to_numpy()
+        table["speed_t_end_m_s"] = grain_speeds_m_s(f)
         table["returned"] = table.return_time_s.notna() | (h_end < lift)
     else:
         table["speed_t_end_m_s"] = np.nan
@@ -238,6 +238,11 @@ def surface_after(last: pd.DataFrame, before: SurfaceProfile, incident_id: int, 
                            before.window_m, before.bin_width_m)
 
 
+def grain_speeds_m_s(frame: pd.DataFrame) -> np.ndarray:
+    """Each grain's speed |v| in a snapshot, m/s."""
+    return np.sqrt(frame.vx**2 + frame.vy**2 + frame.vz**2).to_numpy(float)
+
+
 def kinetic_energy_j(frame: pd.DataFrame) -> float:
     """Translational kinetic energy sum_i m_i |v_i|^2 / 2 of the grains in a snapshot."""
     return float(0.5 * np.sum(frame["mass"] * (frame.vx**2 + frame.vy**2 + frame.vz**2)))
@@ -302,8 +307,7 @@ def analyse_impact(run_dir: Path, analysis: dict[str, Any] | None = None, full: 
         "analysis_code": analysis_code_hash(),
         **inc,
         **ejection_summary(ejecta, an["ejection_speed_definition"]),
-        "energy_ratio": energy_ratio(ke_in, ke_end, np.sqrt(last.vx**2 + last.vy**2 + last.vz**2).to_numpy(float),
-                                     rest_speed_m_s(sp)),
+        "energy_ratio": energy_ratio(ke_in, ke_end, grain_speeds_m_s(last), rest_speed_m_s(sp)),
         "ke_in_j": ke_in,
         "ke_end_j": ke_end,
         "t_end_s": full[-1].timestep * dt,
