@@ -74,11 +74,15 @@ BED_SKIN_DIAMETERS = 0.2
 the cost, and one fixed value lets impacts that differ in their own skin share beds."""
 
 
-def timestep_fraction(point: dict[str, Any]) -> float:
-    """An impact's own time-step fraction; a bed point has none and uses bed.settle_timestep_fraction,
-    so impacts that differ only in their time step share one bed."""
+def timestep_fraction(point: dict[str, Any], relaxed: bool = False) -> float:
+    """An impact's own time-step fraction; a bed point has none and uses bed.settle_timestep_fraction
+    (bed.relax_timestep_fraction, where set, for a bed relaxed from a parent), so impacts that differ only
+    in their time step share one bed."""
     frac = point["numerics"].get("timestep_fraction")
-    return point["bed"]["settle_timestep_fraction"] if frac is None else frac
+    if frac is not None:
+        return frac
+    relax_frac = point["bed"].get("relax_timestep_fraction") if relaxed else None
+    return point["bed"]["settle_timestep_fraction"] if relax_frac is None else relax_frac
 
 
 def smallest_contact_time_s(point: dict[str, Any], youngs_pa: float) -> float:
@@ -95,7 +99,8 @@ def smallest_contact_time_s(point: dict[str, Any], youngs_pa: float) -> float:
                for p in pairs)
 
 
-def derive_numerics(point: dict[str, Any]) -> DerivedNumerics:
+def derive_numerics(point: dict[str, Any], relaxed: bool = False) -> DerivedNumerics:
+    """The stiffness, time step and skin a run of this point uses; `relaxed`: a bed made from a parent bed."""
     g, m, n = point["grains"], point["material"], point["numerics"]
     dmin, dmax = diameter_range_m(g)
     youngs = simulated_youngs_pa(point)
@@ -103,7 +108,7 @@ def derive_numerics(point: dict[str, Any]) -> DerivedNumerics:
     # a bed point has no impact block; an impact adds its incident grain to the pairs to resolve
     smallest = min(dmin, point.get("impact", {}).get("incident_diameter_m", dmin))
     t_c = smallest_contact_time_s(point, youngs)
-    frac = timestep_fraction(point)
+    frac = timestep_fraction(point, relaxed)
     overlap = physics.max_overlap_m(_mean_pair(point), youngs, m["poissons_ratio"], vc, vc)
     return DerivedNumerics(
         youngs_modulus_pa=youngs,

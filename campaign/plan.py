@@ -142,7 +142,8 @@ def settle_velocity_m_s(point: dict[str, dict[str, Any]]) -> float:
     return point["numerics"]["characteristic_velocity_m_s"] if own is None else own
 
 
-BASE_BED_UNUSED_FIELDS = (*DRY_UNUSED_BED_FIELDS, "relax_cooling_time_s", "relax_velocity_m_s")
+BASE_BED_UNUSED_FIELDS = (*DRY_UNUSED_BED_FIELDS, "relax_cooling_time_s", "relax_velocity_m_s",
+                          "relax_timestep_fraction")
 """Bed settings a base bed, dropped dry and never relaxed, does not use: rungs that differ only in
 them share one base bed (one drop, one packing) instead of dropping the same grains again."""
 

@@ -151,11 +151,11 @@ def bed_context(bed: BedRun, num: DerivedNumerics | None = None) -> dict[str, An
     brought to a higher E in stages; then cooled by a drag until every grain is slower than the
     threshold, and checked to stay so without the drag."""
     point = bed.point
-    num = num or derive_numerics(point)
+    relax = bed.parent is not None
+    num = num or derive_numerics(point, relaxed=relax)
     b, g = point["bed"], point["grains"]
     dt = num.timestep_s
     mean_mass = physics.grain_mass_kg(g["diameter_mean_m"], g["density_kg_m3"], point["shortcuts"]["geometry"])
-    relax = bed.parent is not None
     cooling_time = b["relax_cooling_time_s"] if relax else b["cooling_time_s"]
     rest_speed = relaxation_rest_speed_m_s(point) if relax else b["settle_velocity_m_s"]
     stages = []

@@ -90,7 +90,7 @@ class BedRun:
         run_dir = self.folder(ws)
         attempt = ws.reset(run_dir) + 1
         self._inputs(ws, run_dir)
-        num = derive_numerics(self.point)
+        num = derive_numerics(self.point, relaxed=self.parent is not None)
         ctx = bed_context(self, num)
         atomic_write_text(run_dir / self.deck, render("bed.in.j2", ctx))
         atomic_write_json(run_dir / STATEPOINT, {

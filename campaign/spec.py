@@ -174,6 +174,14 @@ class Bed(Section):
         "as a fraction of its smallest contact time; apart from the impact's own, so impacts that differ "
         "only in numerics.timestep_fraction share their beds",
     )
+    relax_timestep_fraction: axis(Num, ge=0.001, le=0.25) | None = Field(
+        None,
+        description="shortcut: time step of a relaxation from a parent bed (the stiffness stages and the "
+        "wetting) as a fraction of its smallest contact time; the dropped base bed keeps "
+        "settle_timestep_fraction. A relaxation starts from a bed at rest and its grains move by less than "
+        "an overlap, so the chaotic drop that made the bed is not redone at the larger step. "
+        "null: settle_timestep_fraction",
+    )
     relax_cooling_time_s: axis(Num, gt=0) = Field(
         5.0e-4,
         description="relaxation time of the viscous drag while a settled bed is relaxed to a new stiffness "
@@ -395,7 +403,7 @@ RUNG_PHYSICAL_AXES = ("impact.incident_velocity_m_s", "liquid.moisture", "impact
 """Physical settings a convergence rung may restrict (to run an expensive rung on fewer points)."""
 
 RUNG_BED_FIELDS = ("settle_youngs_modulus_pa", "settle_characteristic_velocity_m_s", "settle_timestep_fraction",
-                   "relax_cooling_time_s", "relax_velocity_m_s", "wet_relax_velocity_m_s",
+                   "relax_timestep_fraction", "relax_cooling_time_s", "relax_velocity_m_s", "wet_relax_velocity_m_s",
                    "cooling_time_s", "drop_height_diameters", "drop_time_factor", "settle_velocity_m_s")
 """Bed-preparation settings a rung may change: how a bed is made, not what it is made of."""
 

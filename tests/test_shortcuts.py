@@ -8,7 +8,7 @@ import math
 import pytest
 
 from analysis.logfile import run_cost
-from campaign.derive import derive_numerics
+from campaign.derive import derive_numerics, smallest_contact_time_s
 from campaign.plan import make_plan, point_id
 from campaign.render import bed_context, frozen_context, impact_context, render, stiffness_stages_pa
 from campaign.spec import parse_sweep, schema_defaults
@@ -137,6 +137,30 @@ def test_a_wet_bed_may_rest_at_its_own_speed_and_no_dry_run_is_rekeyed(sweep_dic
     speeds = {(b.parent is None, b.point["liquid"]["moisture"] > 0): bed_context(b)["settle"]["velocity_m_s"]
               for b in both.beds}
     assert speeds == {(True, False): 1.0e-5, (False, False): 1.0e-3, (False, True): 3.0e-4}
+
+
+def test_a_relaxation_may_take_its_own_time_step_and_the_drop_keeps_its_own(sweep_dict):
+    soft = {"bed.settle_youngs_modulus_pa": 5.0e6, "numerics.stiffness_policy": "max_overlap",
+            "numerics.max_overlap_fraction": 0.1, "bed.settle_timestep_fraction": 0.1}
+    paper, coarse = _plan(sweep_dict, **soft), _plan(sweep_dict, **soft, **{"bed.relax_timestep_fraction": 0.2})
+    bases = [{b.id for b in p.beds if b.parent is None} for p in (paper, coarse)]
+    assert bases[0] == bases[1] and bases[0]  # one drop, shared
+    assert not {b.id for b in paper.beds if b.parent} & {b.id for b in coarse.beds if b.parent}
+    by_key = {(b.point["liquid"]["moisture"], b.parent is None): b for b in paper.beds}
+    for bed in coarse.beds:
+        ctx = bed_context(bed)
+        twin = by_key[(bed.point["liquid"]["moisture"], bed.parent is None)]
+        ratio = ctx["numerics"]["timestep_s"] / bed_context(twin)["numerics"]["timestep_s"]
+        assert ratio == pytest.approx(1.0 if bed.parent is None else 2.0, rel=1e-12), bed.id
+        deck = render("bed.in.j2", ctx)
+        steps = [float(line.split()[1]) for line in deck.splitlines() if line.startswith("timestep ")]
+        assert steps[-1] == pytest.approx(ctx["numerics"]["timestep_s"], rel=1e-9)
+        for stage in ctx["settle"]["stiffness_stages"]:
+            assert stage["timestep_s"] == pytest.approx(0.2 * smallest_contact_time_s(bed.point, stage["youngs_modulus_pa"]))
+    assert {b.parent is None for b in coarse.beds} == {True, False}
+    # unset, no id changes
+    unset = _plan(sweep_dict, **soft, **{"bed.relax_timestep_fraction": None})
+    assert [b.id for b in unset.beds] == [b.id for b in paper.beds]
 
 
 def test_time_step_skin_freezing_and_flight_share_the_beds(sweep_dict):
