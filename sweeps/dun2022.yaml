@@ -42,8 +42,16 @@ bed:
   # Not a cost cut: every preparation stage at dt = t_c/5 instead of t_c/10 halves a bed chain's CPU
   # and keeps porosity, coordination, roughness and depth (sweeps/convergence_beds.yaml), but on 35
   # impact points per preparation at 5 m/s, dry (sweeps/convergence_beds_points.yaml) it raises e_r
-  # by +0.117 [0.036, 0.198] (+21%) and lowers P by 24% and the crater area by 44%: the beds stay at t_c/10.
+  # by +0.117 [0.036, 0.198] (+21%) and lowers P by 24% and the crater area by 44%: the drop stays at t_c/10.
   settle_timestep_fraction: 0.1
+  # Cost cut (bed preparation): the relaxations from a parent bed (to the impact's E, and the wetting) at
+  # dt = t_c/5. They start from a bed at rest, so the chaotic drop is not redone at the larger step: the
+  # drop stays at t_c/10. Measured on 140 paired impacts on the same drops and impact points (V_in 1..7 m/s,
+  # w 0 and 0.03, 10 points; sweeps/convergence_relax_timestep.yaml, README "Relaxations at t_c/5"):
+  # 0.50x the relaxation steps; e_r identical, N_ej +1.4 +- 1.9%, V_ej at launch -0.3 +- 1.1%, P +0.6 +-
+  # 1.0%; V_ej of all grains that left -1.7 +- 1.5%, excavated area -2.5 +- 2.1%, wet tension -2.0 +- 1.6%;
+  # porosity, coordination, roughness and depth within 0.1%.
+  relax_timestep_fraction: 0.2
   # Cost cut (bed preparation): a wetted bed is at rest below 3e-4 m/s. The drop and the dry beds keep the
   # paper's 1e-5 m/s; the wetting relaxation ends once every grain is slower than 3e-4 m/s, under the
   # slowest speed an impact puts grains to sleep at (1e-3 m/s). What it cuts is one or a few grains
