@@ -20,7 +20,7 @@ import pandas as pd
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 
-from .dumps import LocalSnapshot, pair_gran_local_columns, read_dump, read_local_dump
+from .dumps import LocalSnapshot, pair_gran_local_columns, read_dump, read_last_local_snapshot, read_local_dump
 from .files import DUMP_SLEEPER_IDS, DUMP_SLEEPERS
 
 PAIR_KEYWORDS: tuple[str, ...] = ("pos", "id", "force", "force_normal", "force_tangential", "delta")
@@ -134,11 +134,13 @@ def with_sleepers(snapshots: list[LocalSnapshot], sleepers: LocalSnapshot | list
     return out
 
 
-def read_contact_snapshots(pairs_path: Path | str, columns: Sequence[str] | None = None) -> list[LocalSnapshot]:
+def read_contact_snapshots(pairs_path: Path | str, columns: Sequence[str] | None = None,
+                           last_only: bool = False) -> list[LocalSnapshot]:
     """The snapshots of a contact dump, completed with the sleepers' contacts when the run froze grains
-    at rest (dump.sleepers and dump.sleeperids beside it); otherwise the dump as it is."""
+    at rest (dump.sleepers and dump.sleeperids beside it); otherwise the dump as it is. `last_only`: only
+    the last snapshot (the splash's network at t_end), so the earlier ones are not completed for nothing."""
     pairs_path = Path(pairs_path)
-    snaps = read_local_dump(pairs_path, columns)
+    snaps = read_last_local_snapshot(pairs_path, columns) if last_only else read_local_dump(pairs_path, columns)
     sleepers, ids = pairs_path.with_name(DUMP_SLEEPERS), pairs_path.with_name(DUMP_SLEEPER_IDS)
     if not snaps or not sleepers.exists():
         return snaps

@@ -561,6 +561,123 @@ def _iter_snapshots(
             yield timestep, box, boundary, ((arr, names) if raw else _to_frame(arr, names, int_cols)), header_line
 
 
+@dataclass(frozen=True)
+class _Blocks:
+    """A well-formed dump parsed in one pass: each snapshot's timestep, box, boundary flags and rows
+    (`rows` is the start of each snapshot's rows in `arr`, file order, plus the end)."""
+
+    timesteps: np.ndarray
+    boxes: np.ndarray
+    boundaries: list[tuple[str, ...]]
+    names: list[str]
+    arr: np.ndarray
+    rows: np.ndarray
+
+    def block(self, k: int) -> np.ndarray:
+        return self.arr[self.rows[k]:self.rows[k + 1]]
+
+
+def _well_formed(path: PathLike, kind: str, columns: Sequence[str] | None = None,
+                 last_only: bool = False) -> _Blocks | None:
+    """Every snapshot of a dump in one parse of all its data lines, for a file that is well formed; None
+    for anything else, which the validating reader (_iter_snapshots) then reads and names the fault of,
+    with its line.
+
+    An impact's motion dump has about a thousand snapshots and its full dump a dozen of 5000 grains:
+    reading them snapshot by snapshot was most of the campaign's own work. The checks are the validating
+    reader's: the headers in order, the counts, finite orthogonal boxes, the same columns in every
+    snapshot, numbers only and all finite (a non-finite value, allowed or not, is left to it), integers
+    where they must be, no atom twice in a snapshot. `last_only`: only the last snapshot is parsed (the
+    others' headers and counts are still checked), and the result holds it alone."""
+    k = _Kind.of(kind)
+    int_cols = _INT_ATOM_COLUMNS if kind == "atoms" else _INT_LOCAL_COLUMNS
+    with _open_text(path) as f:
+        text = f.read()
+    if not text.endswith("\n"):
+        return None
+    lines = text.split("\n")[:-1]
+    count_item, data_item = f"ITEM: {k.count_item}", f"ITEM: {k.data_item}"
+    steps: list[int] = []
+    counts: list[int] = []
+    firsts: list[int] = []
+    boundaries: list[tuple[str, ...]] = []
+    header: list[str] | None = None
+    i = 0
+    try:
+        while i < len(lines):
+            if lines[i] != "ITEM: TIMESTEP" or lines[i + 2] != count_item:
+                return None
+            timestep, n = int(lines[i + 1]), int(lines[i + 3])
+            if n < 0 or not lines[i + 4].startswith("ITEM: BOX BOUNDS") or not lines[i + 8].startswith(data_item):
+                return None
+            flags = tuple(lines[i + 4][len("ITEM: BOX BOUNDS"):].split())
+            cols = lines[i + 8][len(data_item):].split()
+            if header is None:
+                header = cols
+            elif cols != header:
+                return None
+            steps.append(timestep)
+            counts.append(n)
+            firsts.append(i + 9)
+            boundaries.append(flags)
+            i += 9 + n
+        boxes = np.array([lines[f - 4 + j].split() for f in firsts for j in range(3)], dtype=np.float64)
+    except (IndexError, ValueError):
+        return None
+    if i != len(lines) or header is None or len(set(header)) != len(header):
+        return None
+    if columns is not None and len(columns) != len(header):
+        return None
+    if any(len(b) not in (0, 3) or any(t in ("xy", "xz", "yz") for t in b) for b in set(boundaries)):
+        return None
+    boxes = boxes.reshape(len(steps), 3, 2)
+    if not np.all(np.isfinite(boxes)) or np.any(boxes[:, :, 0] > boxes[:, :, 1]):
+        return None
+    if last_only and steps:
+        steps, counts, firsts, boundaries, boxes = steps[-1:], counts[-1:], firsts[-1:], boundaries[-1:], boxes[-1:]
+    data = [ln for first, n in zip(firsts, counts) for ln in lines[first:first + n]]
+    if any(ln.startswith("ITEM:") for ln in data):
+        return None
+    names = list(header if columns is None else columns)
+    arr = np.empty((0, len(names))) if not data else _finite_numbers(data, len(names))
+    if arr is None:
+        return None
+    for j, c in enumerate(names):
+        if c in int_cols and not np.all(arr[:, j] == np.trunc(arr[:, j])):
+            return None
+    rows = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    return _Blocks(np.array(steps, dtype=np.int64), boxes, boundaries, names, arr, rows)
+
+
+def _read_only(box: np.ndarray) -> np.ndarray:
+    """A box of its own that cannot be changed in place, as the validating reader gives it."""
+    box = box.copy()
+    box.setflags(write=False)
+    return box
+
+
+def _fast_atom_snapshots(path: PathLike) -> list[Snapshot] | None:
+    """read_dump's snapshots from one parse (_well_formed), each sorted by id; None where the validating
+    reader must read the file."""
+    blocks = _well_formed(path, "atoms")
+    if blocks is None:
+        return None
+    j = blocks.names.index("id") if "id" in blocks.names else None
+    out = []
+    for k, timestep in enumerate(blocks.timesteps):
+        arr = blocks.block(k)
+        if j is not None:
+            order = np.argsort(arr[:, j], kind="stable")
+            ids = arr[order, j]
+            if np.any(ids[1:] == ids[:-1]):
+                return None  # an atom twice: the validating reader names its line
+            if not np.array_equal(order, np.arange(len(order))):
+                arr = arr[order]
+        out.append(Snapshot(timestep=int(timestep), box_m=_read_only(blocks.boxes[k]), atoms=_to_frame(arr, blocks.names, _INT_ATOM_COLUMNS),
+                            boundary=blocks.boundaries[k]))
+    return out
+
+
 # --------------------------------------------------------------------------- dump custom
 
 
@@ -576,8 +693,9 @@ def iter_dump(path: PathLike, *, allow_nan: bool = False) -> Iterator[Snapshot]:
 
 
 def read_dump(path: PathLike, *, allow_nan: bool = False) -> list[Snapshot]:
-    """All snapshots of a ``dump custom`` file, in file order."""
-    return list(iter_dump(path, allow_nan=allow_nan))
+    """All snapshots of a ``dump custom`` file, in file order (one parse when the file is well formed)."""
+    fast = _fast_atom_snapshots(path)
+    return fast if fast is not None else list(iter_dump(path, allow_nan=allow_nan))
 
 
 def read_dump_stacked(path: PathLike, *, allow_nan: bool = False) -> pd.DataFrame:
@@ -586,7 +704,7 @@ def read_dump_stacked(path: PathLike, *, allow_nan: bool = False) -> pd.DataFram
     The same rows as concatenating :func:`read_dump`'s frames, in one allocation: an impact's motion
     dump has hundreds of snapshots, and a DataFrame per snapshot was most of the analysis time. An empty
     file gives an empty frame; a snapshot with other columns than the first is a format error."""
-    fast = _stacked_well_formed(path, allow_nan)
+    fast = _stacked_well_formed(path)
     if fast is not None:
         return fast
     blocks: list[np.ndarray] = []
@@ -608,57 +726,14 @@ def read_dump_stacked(path: PathLike, *, allow_nan: bool = False) -> pd.DataFram
     return frame
 
 
-def _stacked_well_formed(path: PathLike, allow_nan: bool) -> pd.DataFrame | None:
-    """read_dump_stacked's frame in one parse of every data line, for a file that is well formed; None
-    for anything else, which the validating reader then reads (and names the fault of, with its line).
-
-    An impact's motion dump has about a thousand snapshots: per-snapshot parsing was most of the
-    campaign's own work. The checks are the validating reader's: the headers in order, the counts, finite
-    boxes, the same columns in every snapshot, numbers only, integers where they must be, no atom twice."""
-    with _open_text(path) as f:
-        text = f.read()
-    if not text:
+def _stacked_well_formed(path: PathLike) -> pd.DataFrame | None:
+    """read_dump_stacked's frame from one parse (_well_formed), sorted by id within each snapshot; None
+    where the validating reader must read the file (and name its fault, with its line)."""
+    blocks = _well_formed(path, "atoms")
+    if blocks is None:
         return None
-    if not text.endswith("\n"):
-        return None
-    lines = text.split("\n")[:-1]
-    spans: list[tuple[int, int, int]] = []  # (timestep, first data line, count)
-    header: list[str] | None = None
-    i = 0
-    try:
-        while i < len(lines):
-            if lines[i] != "ITEM: TIMESTEP" or lines[i + 2] != "ITEM: NUMBER OF ATOMS":
-                return None
-            timestep, n = int(lines[i + 1]), int(lines[i + 3])
-            if n < 0 or not lines[i + 4].startswith("ITEM: BOX BOUNDS"):
-                return None
-            box = np.array([lines[i + 5 + k].split() for k in range(3)], dtype=float)
-            if box.shape != (3, 2) or not np.all(np.isfinite(box)) or np.any(box[:, 0] > box[:, 1]):
-                return None
-            if not lines[i + 8].startswith("ITEM: ATOMS"):
-                return None
-            cols = lines[i + 8].split()[2:]
-            if header is None:
-                header = cols
-            elif cols != header:
-                return None
-            spans.append((timestep, i + 9, n))
-            i += 9 + n
-    except (IndexError, ValueError):
-        return None
-    if i != len(lines) or header is None or len(set(header)) != len(header):
-        return None
-    data = [ln for _, first, n in spans for ln in lines[first:first + n]]
-    if any(ln.startswith("ITEM:") for ln in data):
-        return None
-    ncol = len(header)
-    arr = np.empty((0, ncol)) if not data else _finite_numbers(data, ncol)
-    if arr is None:  # a non-finite value (allowed or not) or a bad line: the validating reader decides
-        return None
-    for j, c in enumerate(header):
-        if c in _INT_ATOM_COLUMNS and not np.all(arr[:, j] == np.round(arr[:, j])):
-            return None
-    block = np.repeat(np.arange(len(spans)), [n for _, _, n in spans])
+    arr, header = blocks.arr, blocks.names
+    block = np.repeat(np.arange(len(blocks.timesteps)), np.diff(blocks.rows))
     if "id" in header:
         ids = arr[:, header.index("id")]
         order = np.lexsort((ids, block))
@@ -666,7 +741,7 @@ def _stacked_well_formed(path: PathLike, allow_nan: bool) -> pd.DataFrame | None
             return None  # an atom twice in one snapshot
         arr, block = arr[order], block[order]
     frame = _to_frame(arr, header, _INT_ATOM_COLUMNS)
-    frame["timestep"] = np.array([ts for ts, _, _ in spans], dtype=np.int64)[block]
+    frame["timestep"] = blocks.timesteps[block]
     return frame
 
 
@@ -706,8 +781,28 @@ def iter_local_dump(
 def read_local_dump(
     path: PathLike, columns: Sequence[str] | None = None, *, allow_nan: bool = False
 ) -> list[LocalSnapshot]:
-    """All snapshots of a ``dump local`` file, in file order."""
-    return list(iter_local_dump(path, columns, allow_nan=allow_nan))
+    """All snapshots of a ``dump local`` file, in file order (one parse when the file is well formed)."""
+    return _local_snapshots(path, columns, allow_nan)
+
+
+def read_last_local_snapshot(path: PathLike, columns: Sequence[str] | None = None, *,
+                             allow_nan: bool = False) -> list[LocalSnapshot]:
+    """The last snapshot of a ``dump local`` file as a one-element list ([] for an empty file), parsing
+    only its lines when the file is well formed: a contact dump's first snapshot holds every contact of
+    the settled bed, and the splash reads the network at t_end alone."""
+    return _local_snapshots(path, columns, allow_nan, last_only=True)
+
+
+def _local_snapshots(path: PathLike, columns: Sequence[str] | None, allow_nan: bool,
+                     last_only: bool = False) -> list[LocalSnapshot]:
+    cols = None if columns is None else list(columns)
+    if (cols is None or len(set(cols)) == len(cols)) and (
+            blocks := _well_formed(path, "local", cols, last_only)) is not None:
+        return [LocalSnapshot(timestep=int(ts), box_m=_read_only(blocks.boxes[k]),
+                              entries=_to_frame(blocks.block(k), blocks.names, _INT_LOCAL_COLUMNS),
+                              boundary=blocks.boundaries[k]) for k, ts in enumerate(blocks.timesteps)]
+    snaps = list(iter_local_dump(path, columns, allow_nan=allow_nan))
+    return snaps[-1:] if last_only else snaps
 
 
 # --------------------------------------------------------------------------- VTK

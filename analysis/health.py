@@ -15,11 +15,13 @@ is left out of every table:
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
 
 from .dumps import DumpFormatError, read_dump
+from .kinematics import kinetic_energy_j
 from .plane import to_plane
 
 ENERGY_GROWTH_FACTOR = 1.5
@@ -46,17 +48,22 @@ def dump_problem(path: Path, last_step: int, every: int | None = None) -> str | 
 
 
 def dump_timesteps(path: Path) -> list[int]:
-    """The timesteps of a dump's snapshots, reading only its headers."""
+    """The timesteps of a dump's snapshots, from its headers (one scan of the file's bytes)."""
+    data = Path(path).read_bytes()
     steps = []
-    with open(path, errors="replace") as fh:
-        for line in fh:
-            if line.startswith("ITEM: TIMESTEP"):
-                value = fh.readline()
-                try:
-                    steps.append(int(value))
-                except ValueError:
-                    raise DumpFormatError(path, None, f"bad timestep line {value.strip()!r}") from None
+    for m in _TIMESTEP_VALUE.finditer(data):
+        if m.start() > 0 and data[m.start() - 1] != 0x0A:  # not at the start of a line
+            continue
+        try:
+            steps.append(int(m.group(1) or b""))
+        except ValueError:
+            value = (m.group(1) or b"").decode("latin-1").strip()
+            raise DumpFormatError(path, None, f"bad timestep line {value!r}") from None
     return steps
+
+
+_TIMESTEP_VALUE = re.compile(rb"ITEM: TIMESTEP[^\n]*(?:\n([^\n]*))?")
+"""An 'ITEM: TIMESTEP' line and the line after it (none at the file's end)."""
 
 
 def dumps_problem(run_dir: Path, last_steps: dict[str, list[int]]) -> str | None:
@@ -88,17 +95,22 @@ def impact_problem(full_dump: Path, n_atoms: int, last_steps: dict[str, list[int
         except (OSError, DumpFormatError) as exc:
             return "incomplete_dump", f"{full_dump.name} cannot be read: {exc}"
     for snap in snaps:
-        a = to_plane(snap.atoms, geometry)
-        if len(a) != n_atoms:
-            return "lost_atoms", f"step {snap.timestep}: {len(a)} grains, the run started with {n_atoms}"
-        cols = [c for c in ("x", "y", "z", "vx", "vy", "vz") if c in a]
-        values = a[cols].to_numpy(float)
-        if not np.isfinite(values).all():
-            return "not_finite", f"step {snap.timestep}: NaN or infinite positions or velocities"
-        if "y" in a and np.abs(a.y.to_numpy(float)).max() > PLANE_TOLERANCE_DIAMETERS * d_mean_m:
-            return "left_plane", f"step {snap.timestep}: a grain left the plane y = 0"
-        ke = 0.5 * float(np.sum(a["mass"] * (a.vx**2 + a.vy**2 + a.vz**2)))
-        if ke > ENERGY_GROWTH_FACTOR * energy_budget_j:
-            return "energy_growth", (f"step {snap.timestep}: kinetic energy {ke:.3g} J is above "
-                                     f"{ENERGY_GROWTH_FACTOR:g} x the launch's {energy_budget_j:.3g} J")
+        if problem := _snapshot_problem(to_plane(snap.atoms, geometry), snap.timestep, n_atoms, energy_budget_j,
+                                        d_mean_m):
+            return problem
+    return None
+
+
+def _snapshot_problem(a, timestep: int, n_atoms: int, energy_budget_j: float,
+                      d_mean_m: float) -> tuple[str, str] | None:
+    """The first check one full snapshot (in the monolayer's axes) fails, or None."""
+    if len(a) != n_atoms:
+        return "lost_atoms", f"step {timestep}: {len(a)} grains, the run started with {n_atoms}"
+    if not all(np.isfinite(a[c].to_numpy(float)).all() for c in ("x", "y", "z", "vx", "vy", "vz") if c in a):
+        return "not_finite", f"step {timestep}: NaN or infinite positions or velocities"
+    if "y" in a and np.abs(a.y.to_numpy(float)).max() > PLANE_TOLERANCE_DIAMETERS * d_mean_m:
+        return "left_plane", f"step {timestep}: a grain left the plane y = 0"
+    if (ke := kinetic_energy_j(a)) > ENERGY_GROWTH_FACTOR * energy_budget_j:
+        return "energy_growth", (f"step {timestep}: kinetic energy {ke:.3g} J is above "
+                                 f"{ENERGY_GROWTH_FACTOR:g} x the launch's {energy_budget_j:.3g} J")
     return None

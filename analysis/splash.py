@@ -53,6 +53,7 @@ from .contacts import PAIR_KEYWORDS, contact_frame, network_stats, read_contact_
 from .definitions import definitions
 from .dumps import pair_gran_local_columns, read_dump, read_dump_stacked
 from .files import DUMP_FULL, DUMP_INCIDENT, DUMP_MOTION, DUMP_PAIRS, read_statepoint
+from .kinematics import grain_speeds_m_s, kinetic_energy_j
 from .plane import geometry_of, to_plane
 from .surface import SurfaceProfile, surface_profile
 from .version import analysis_code_hash
@@ -116,55 +117,72 @@ PULL_BACK_FRACTION = 0.8
 it left) was pulled back: by a liquid bridge (or a collision), not by gravity alone."""
 
 
-def _first_crossing(m: pd.DataFrame, height_m: float) -> pd.DataFrame:
-    """The first sample of each grain where its centre is above height_m over z_s, moving up."""
-    crossing = m[(m.height > height_m) & (m.vz > 0)]
-    return crossing.sort_values("time").groupby("id", sort=True).head(1).set_index("id")
+def _first_rows(ids: np.ndarray, mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(ids, row of each id's first row where mask holds), ids ascending, in rows ordered by time."""
+    rows = np.nonzero(mask)[0]
+    first_ids, k = np.unique(ids[rows], return_index=True)
+    return first_ids, rows[k]
 
 
 def ejecta_table(motion: pd.DataFrame, surface: SurfaceProfile, incident_id: int, eject_height_m: float,
                  lift_height_m: float | None = None, final: pd.DataFrame | None = None) -> pd.DataFrame:
     """One row per bed grain that left the surface (module docstring): when and how fast it left,
-    whether it was ejected (cleared eject_height_m) and whether it was pulled back by t_end."""
+    whether it was ejected (cleared eject_height_m) and whether it was pulled back by t_end.
+
+    On numpy arrays in time order: a grain's first sample above a height is its first row there. With
+    pandas group-bys this table was a fifth of the campaign's own work per impact."""
     lift = eject_height_m if lift_height_m is None else lift_height_m
-    m = motion[motion.id != incident_id].copy()
+    m = motion[motion.id.to_numpy() != incident_id]
     if m.empty:
         return pd.DataFrame(columns=EJECTA_COLUMNS)
-    m["height"] = m.z.to_numpy() - surface.at(m.x.to_numpy())
-    left = _first_crossing(m, min(lift, eject_height_m))
-    if left.empty:
+    order = np.argsort(m.time.to_numpy(), kind="stable")
+    ids, t, x, z, vx, vz, radius = (m[c].to_numpy()[order] for c in ("id", "time", "x", "z", "vx", "vz", "radius"))
+    height = z - surface.at(x)
+    left_ids, li = _first_rows(ids, (height > min(lift, eject_height_m)) & (vz > 0))
+    if left_ids.size == 0:
         return pd.DataFrame(columns=EJECTA_COLUMNS)
-    ejected = _first_crossing(m, eject_height_m)
-    mm = m[m.id.isin(left.index)]
-    peak = mm.groupby("id").height.max()
-    table = pd.DataFrame(index=left.index)
-    table["diameter_m"] = 2.0 * left.radius
-    table["left_time_s"] = left.time
-    table["left_speed_m_s"] = np.hypot(left.vx, left.vz)
-    table["ejected"] = table.index.isin(ejected.index)
-    table["ejection_time_s"] = ejected.time.reindex(table.index)
-    table["ejection_speed_m_s"] = np.hypot(ejected.vx, ejected.vz).reindex(table.index)
-    table["ejection_angle_deg"] = np.degrees(np.arctan2(ejected.vz, ejected.vx)).reindex(table.index)
-    table["max_height_m"] = peak.reindex(table.index)
+    ejected_ids, ei = _first_rows(ids, (height > eject_height_m) & (vz > 0))
+    ejected = np.isin(left_ids, ejected_ids)
+    at_ejection = np.searchsorted(left_ids, ejected_ids)
+
+    def where_ejected(values: np.ndarray) -> np.ndarray:
+        out = np.full(left_ids.size, np.nan)
+        out[at_ejection] = values
+        return out
+
+    mine = np.isin(ids, left_ids)  # every sample of the grains that left
+    grain = np.searchsorted(left_ids, ids[mine])
+    peak = np.full(left_ids.size, -np.inf)
+    np.maximum.at(peak, grain, height[mine])
+    t_left = t[li]
     # back below h_lift, moving down, after having left: the first such sample is the return
-    after = mm.merge(left[["time"]].rename(columns={"time": "t_left"}), left_on="id", right_index=True)
-    back = after[(after.time > after.t_left) & (after.height < lift) & (after.vz < 0)]
-    t_return = back.sort_values("time").groupby("id").time.first()
-    table["return_time_s"] = t_return.reindex(table.index)
+    back = (t[mine] > t_left[grain]) & (height[mine] < lift) & (vz[mine] < 0)
+    back_ids, bi = _first_rows(ids[mine], back)
+    t_return = np.full(left_ids.size, np.nan)
+    t_return[np.searchsorted(left_ids, back_ids)] = t[mine][bi]
+    returned = ~np.isnan(t_return)
+    speed_t_end = np.full(left_ids.size, np.nan)
     if final is not None:  # grains at rest are not in the motion dump: use the last full snapshot
-        f = final.set_index("id").reindex(table.index)
-        h_end = f.z.to_numpy() - surface.at(f.x.to_numpy())
-        table["speed_t_end_m_s"] = grain_speeds_m_s(f)
-        table["returned"] = table.return_time_s.notna() | (h_end < lift)
-    else:
-        table["speed_t_end_m_s"] = np.nan
-        table["returned"] = table.return_time_s.notna()
-    free_flight = 2.0 * left.vz.reindex(table.index) / G_M_S2
-    table["pulled_back"] = table.returned & (
-        (table.return_time_s - table.left_time_s) < PULL_BACK_FRACTION * free_flight)
-    table = table.reset_index().rename(columns={"index": "id"})
-    table["id"] = table["id"].astype("int64")
-    return table[EJECTA_COLUMNS].sort_values("id").reset_index(drop=True)
+        f = final.set_index("id").reindex(left_ids)
+        speed_t_end = grain_speeds_m_s(f)
+        returned = returned | (f.z.to_numpy() - surface.at(f.x.to_numpy()) < lift)
+    free_flight = 2.0 * vz[li] / G_M_S2
+    table = pd.DataFrame({
+        "id": left_ids.astype("int64"),
+        "diameter_m": 2.0 * radius[li],
+        "ejection_time_s": where_ejected(t[ei]),
+        "ejection_speed_m_s": where_ejected(np.hypot(vx[ei], vz[ei])),
+        "ejection_angle_deg": where_ejected(np.degrees(np.arctan2(vz[ei], vx[ei]))),
+        "max_height_m": peak,
+        "left_time_s": t_left,
+        "left_speed_m_s": np.hypot(vx[li], vz[li]),
+        "ejected": ejected,
+        "returned": returned,
+        "return_time_s": t_return,
+        "pulled_back": returned & ((t_return - t_left) < PULL_BACK_FRACTION * free_flight),
+        "speed_t_end_m_s": speed_t_end,
+    })
+    return table[EJECTA_COLUMNS]
 
 
 def ejection_summary(ejecta: pd.DataFrame, definition: str = "launch") -> dict[str, Any]:
@@ -236,16 +254,6 @@ def surface_after(last: pd.DataFrame, before: SurfaceProfile, incident_id: int, 
     bed = bed[~airborne]
     return surface_profile(bed.x.to_numpy(), bed.z.to_numpy(), bed.radius.to_numpy(), before.length_m,
                            before.window_m, before.bin_width_m)
-
-
-def grain_speeds_m_s(frame: pd.DataFrame) -> np.ndarray:
-    """Each grain's speed |v| in a snapshot, m/s."""
-    return np.sqrt(frame.vx**2 + frame.vy**2 + frame.vz**2).to_numpy(float)
-
-
-def kinetic_energy_j(frame: pd.DataFrame) -> float:
-    """Translational kinetic energy sum_i m_i |v_i|^2 / 2 of the grains in a snapshot."""
-    return float(0.5 * np.sum(frame["mass"] * (frame.vx**2 + frame.vy**2 + frame.vz**2)))
 
 
 def energy_ratio(ke_in_j: float, ke_end_j: float, speeds_m_s: np.ndarray, rest_speed_m_s: float | None) -> float:
@@ -329,7 +337,7 @@ def contact_network_stats(run_dir: Path, length_m: float, target_x_m: float, win
     path = Path(run_dir) / DUMP_PAIRS
     if not path.exists():
         return {}
-    snaps = read_contact_snapshots(path, columns=pair_gran_local_columns(PAIR_KEYWORDS))
+    snaps = read_contact_snapshots(path, columns=pair_gran_local_columns(PAIR_KEYWORDS), last_only=True)
     if not snaps:
         return {}
     return network_stats(contact_frame(to_plane(snaps[-1].entries, geometry), length_m), length_m, target_x_m, window_m)

@@ -6,6 +6,7 @@ before rendering, so no free text from a sweep file can reach a deck (LIGGGHTS h
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import math
 import os
@@ -61,7 +62,10 @@ def deck_safe(context: Any, where: str = "context") -> None:
             raise ValueError(f"{where}: {context!r} is not allowed in a deck (numbers and enumerations only)")
 
 
+@functools.lru_cache(maxsize=1)
 def environment() -> jinja2.Environment:
+    """One environment per process: it keeps the compiled templates (re-read when a file changes), and
+    compiling them again for every deck was a quarter of the tool's own work per impact."""
     env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(TEMPLATE_DIR)),
         undefined=jinja2.StrictUndefined,

@@ -22,6 +22,7 @@ from analysis.dumps import (
     read_dump,
     read_dump_at,
     read_dump_stacked,
+    read_last_local_snapshot,
     read_local_dump,
     read_vtk,
     write_vtk,
@@ -520,9 +521,10 @@ def _corruptions(lines: list[str]) -> dict[str, list[str]]:
 
 
 def test_read_dump_stacked_fast_path_refuses_every_fault_as_the_validating_reader_does(tmp_path):
-    """The stacked reader parses a well-formed file in one pass; any fault sends it to the validating
-    reader, so its error is the same one, at the same line, as read_dump gives."""
+    """read_dump and the stacked reader parse a well-formed file in one pass; any fault sends them to
+    the validating reader (iter_dump), so their error is its error, at the same line."""
     lines = _lines(ATOMS)
+    validating = lambda path: list(iter_dump(path))  # noqa: E731
 
     def outcome(reader, path):
         try:
@@ -535,7 +537,8 @@ def test_read_dump_stacked_fast_path_refuses_every_fault_as_the_validating_reade
 
     for name, broken in _corruptions(lines).items():
         path = _write(tmp_path, broken, name.replace(" ", "_") + ".dump")
-        assert outcome(read_dump_stacked, path) == outcome(read_dump, path), name
+        assert outcome(read_dump_stacked, path) == outcome(validating, path), name
+        assert outcome(read_dump, path) == outcome(validating, path), name
     assert outcome(read_dump, _write(tmp_path, _corruptions(lines)["a word"], "w.dump"))[0] == "error"
     # NaN passes when asked for, through the validating reader; the values are the same as read_dump's
     nan_path = _write(tmp_path, _corruptions(lines)["nan"], "nan_ok.dump")
@@ -555,3 +558,60 @@ def test_block_parser_takes_what_numpy_takes(tmp_path):
     np.testing.assert_array_equal(_finite_numbers(lines, 7), np.loadtxt(lines, ndmin=2))
     assert _finite_numbers(lines, 6) is None and _finite_numbers(lines[:1] + ["1 2\n"], 7) is None
     assert _finite_numbers(["1 2 inf\n"], 3) is None and _finite_numbers([], 3) is None
+
+
+def _same_snapshots(got, expected) -> None:
+    assert [s.timestep for s in got] == [s.timestep for s in expected]
+    for a, b in zip(got, expected):
+        np.testing.assert_array_equal(a.box_m, b.box_m)
+        assert a.boundary == b.boundary and not a.box_m.flags.writeable
+        frame_a, frame_b = (a.atoms, b.atoms) if isinstance(a, Snapshot) else (a.entries, b.entries)
+        pd.testing.assert_frame_equal(frame_a, frame_b)
+
+
+def test_one_parse_readers_give_the_validating_readers_snapshots(tmp_path):
+    """read_dump, read_local_dump and read_last_local_snapshot parse a well-formed file in one pass; what
+    they give is what the validating readers give, snapshot by snapshot: the same ids in the same order
+    (sorted within each snapshot, here from a file written unsorted), boxes, boundary flags and dtypes."""
+    lines = _lines(ATOMS)
+    shuffled = list(lines)
+    shuffled[9:ATOM_LINES] = shuffled[9:ATOM_LINES][::-1]  # the first snapshot's atoms in reverse id order
+    path = _write(tmp_path, shuffled, "shuffled.dump")
+    got = read_dump(path)
+    _same_snapshots(got, list(iter_dump(path)))
+    assert list(got[0].atoms.id) == sorted(SCENE) and got[0].atoms.id.dtype == np.int64
+    columns = pair_gran_local_columns(LEAD_KEYWORDS)
+    every = list(iter_local_dump(PAIRS, columns))
+    _same_snapshots(read_local_dump(PAIRS, columns), every)
+    _same_snapshots(read_last_local_snapshot(PAIRS, columns), every[-1:])
+    _same_snapshots(read_last_local_snapshot(PAIRS), list(iter_local_dump(PAIRS))[-1:])
+    pairs = _lines(PAIRS)  # up to the snapshot at step 150, whose 2 contacts are then the last snapshot's
+    cut = _write(tmp_path, pairs[:[k for k, ln in enumerate(pairs) if ln.startswith("ITEM: TIMESTEP")][4]], "cut.dump")
+    last = read_last_local_snapshot(cut, columns)
+    assert last[0].timestep == 150 and last[0].nentries == 2
+    _same_snapshots(last, list(iter_local_dump(cut, columns))[-1:])
+
+
+def test_one_parse_local_readers_refuse_faults_as_the_validating_reader_does(tmp_path):
+    """A fault in a local dump sends the one-parse readers to the validating one: the same error at the
+    same line, or (a fault in an earlier snapshot, which the last-snapshot reader does not parse) the same
+    last snapshot."""
+    lines = _lines(PAIRS)
+    first_entry = next(k for k, ln in enumerate(lines) if not ln.startswith("ITEM") and len(ln.split()) > 3)
+    columns = pair_gran_local_columns(LEAD_KEYWORDS)
+
+    def outcome(reader, path):
+        try:
+            return "read", [(s.timestep, s.entries.to_csv()) for s in reader(path, columns)]
+        except DumpFormatError as err:
+            return "error", err.line, str(err)
+
+    broken = {"a word": lines[:first_entry] + [lines[first_entry].replace(" ", " abc ", 1)] + lines[first_entry + 1:],
+              "truncated": lines[:-1], "short row": lines[:first_entry] + ["1 2 3\n"] + lines[first_entry + 1:]}
+    for name, text in broken.items():
+        path = _write(tmp_path, text, name.replace(" ", "_") + ".dump")
+        validating = outcome(lambda p, c: list(iter_local_dump(p, c)), path)
+        assert outcome(read_local_dump, path) == validating, name
+        last = outcome(read_last_local_snapshot, path)
+        assert last == validating or (last[0] == "read" and validating[0] == "error"
+                                      and last[1] == outcome(read_local_dump, PAIRS)[1][-1:]), name

@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pandas as pd
+import pytest
 
 from analysis.health import dump_problem, impact_problem
 
@@ -56,3 +57,18 @@ def test_a_dump_cut_at_a_snapshot_boundary_or_missing_a_snapshot_is_incomplete(t
     gap = dump(tmp_path / "c", [snaps[0], snaps[1], snaps[3]])
     assert "holds 3 snapshots, the run wrote 4" in dump_problem(gap, 30, 10)
     assert dump_problem(dump(tmp_path / "d", snaps), 30) is None  # no interval given: only the end is checked
+
+
+def test_timesteps_are_read_from_the_headers_alone(tmp_path):
+    """dump_timesteps reads the line after each 'ITEM: TIMESTEP' line; one at the file's end with no
+    value after it is a bad timestep, and the words inside a line are not a header."""
+    from analysis.dumps import DumpFormatError
+    from analysis.health import dump_timesteps
+
+    path = dump(tmp_path / "a", [(5, atoms()), (15, atoms())])
+    assert dump_timesteps(path) == [5, 15]
+    path.write_text(path.read_text() + "x ITEM: TIMESTEP\n7\n")
+    assert dump_timesteps(path) == [5, 15]
+    path.write_text(path.read_text() + "ITEM: TIMESTEP\n")
+    with pytest.raises(DumpFormatError, match="bad timestep line"):
+        dump_timesteps(path)

@@ -358,6 +358,20 @@ def test_returns_pull_backs_and_the_final_snapshot():
     assert not no_final.returned[3]
 
 
+def test_ejecta_table_does_not_depend_on_the_row_order():
+    """A grain's first crossing and its return are its first samples in time, whatever order the motion
+    rows come in: the table of shuffled rows is the table of rows in time order."""
+    rows = [[0.0, 1, 0.05, 0.1, 0.375, 0.0, 0.5], [0.001, 1, 0.05, 0.1, 0.5, 0.0, 0.2],
+            [0.002, 1, 0.05, 0.1, 0.0625, 0.0, -0.5], [0.003, 1, 0.05, 0.1, 0.03, 0.0, -0.4],
+            [0.0, 2, 0.05, 0.3, 0.1, 0.0, 0.1], [0.001, 2, 0.05, 0.3, 0.2, 0.0, 0.3],
+            [0.002, 2, 0.05, 0.3, 0.3, 0.0, 0.2], [0.004, 2, 0.05, 0.3, 0.05, 0.0, -0.6]]
+    in_order = ejecta_table(_motion(rows), FLAT, 99, H, LIFT)
+    shuffled = [rows[k] for k in (7, 2, 5, 0, 3, 6, 1, 4)]
+    pd.testing.assert_frame_equal(ejecta_table(_motion(shuffled), FLAT, 99, H, LIFT), in_order)
+    assert in_order.left_time_s.tolist() == [0.0, 0.001] and in_order.return_time_s.tolist() == [0.002, 0.004]
+    assert in_order.ejection_time_s.tolist() == [0.0, 0.002] and in_order.max_height_m.tolist() == [0.5, 0.3]
+
+
 def test_ejecta_table_ids_and_order():
     rows = [[0.0, 7.0, 0.05, 0.1, 0.375, 0.0, 1.0], [0.0, 3.0, 0.05, 0.2, 0.375, 0.0, 1.0]]
     table = ejecta_table(_motion(rows), FLAT, 99, H, LIFT)
