@@ -38,10 +38,13 @@ def stdbuf_prefix() -> list[str]:
     return [stdbuf, "-oL", "-eL"] if stdbuf else []
 
 
-SINGLETON_MPI = {"OMPI_MCA_ess_singleton_isolated": "1"}
+SINGLETON_MPI = {"OMPI_MCA_ess_singleton_isolated": "1", "OMPI_MCA_pml": "ob1"}
 """The Debian binary is linked to Open MPI: started without mpirun, it spawns an `orted` daemon first,
 0.5 s of wall per run with the cores idle (0.35 s isolated, Open MPI 4.1 here). A one-process run
-needs no daemon; a user's own setting of the variable wins."""
+needs no daemon, and no network transport: choosing one (Open MPI tries UCX and libfabric's OFI, which
+probe for fast interconnects) was most of what was left, 0.27 s against 0.06 s per start with pml ob1
+(the shared-memory and TCP layer; a one-process run sends nothing through it, and its dumps are the same
+to the byte). A user's own setting of either variable wins."""
 
 
 def child_environment(mpi_session_base: str | None = None) -> dict[str, str]:

@@ -45,6 +45,10 @@ def test_the_child_starts_without_an_mpi_daemon_unless_the_user_says_otherwise(m
     assert binary.child_environment()["OMPI_MCA_ess_singleton_isolated"] == "1"
     monkeypatch.setenv("OMPI_MCA_ess_singleton_isolated", "0")
     assert binary.child_environment()["OMPI_MCA_ess_singleton_isolated"] == "0"
+    monkeypatch.delenv("OMPI_MCA_pml", raising=False)
+    assert binary.child_environment()["OMPI_MCA_pml"] == "ob1"  # no probing for interconnects
+    monkeypatch.setenv("OMPI_MCA_pml", "ucx")
+    assert binary.child_environment()["OMPI_MCA_pml"] == "ucx"
     monkeypatch.setenv("CAMPAIGN_TEST_MARKER", "kept")
     assert binary.child_environment()["CAMPAIGN_TEST_MARKER"] == "kept"
 
