@@ -656,26 +656,32 @@ def _read_only(box: np.ndarray) -> np.ndarray:
     return box
 
 
-def _fast_atom_snapshots(path: PathLike) -> list[Snapshot] | None:
-    """read_dump's snapshots from one parse (_well_formed), each sorted by id; None where the validating
-    reader must read the file."""
+def _atoms_by_id(path: PathLike) -> tuple[_Blocks, np.ndarray] | None:
+    """An atoms dump from one parse (_well_formed) and its rows sorted by id within each snapshot (file
+    order without an id column; each snapshot keeps its rows, `rows`, in the sorted array); None where the
+    validating reader must read the file (and name its fault, an atom twice in a snapshot among them)."""
     blocks = _well_formed(path, "atoms")
     if blocks is None:
         return None
-    j = blocks.names.index("id") if "id" in blocks.names else None
-    out = []
-    for k, timestep in enumerate(blocks.timesteps):
-        arr = blocks.block(k)
-        if j is not None:
-            order = np.argsort(arr[:, j], kind="stable")
-            ids = arr[order, j]
-            if np.any(ids[1:] == ids[:-1]):
-                return None  # an atom twice: the validating reader names its line
-            if not np.array_equal(order, np.arange(len(order))):
-                arr = arr[order]
-        out.append(Snapshot(timestep=int(timestep), box_m=_read_only(blocks.boxes[k]), atoms=_to_frame(arr, blocks.names, _INT_ATOM_COLUMNS),
-                            boundary=blocks.boundaries[k]))
-    return out
+    if "id" not in blocks.names:
+        return blocks, blocks.arr
+    block = np.repeat(np.arange(len(blocks.timesteps)), np.diff(blocks.rows))
+    ids = blocks.arr[:, blocks.names.index("id")]
+    order = np.lexsort((ids, block))
+    if np.any((block[order][1:] == block[order][:-1]) & (ids[order][1:] == ids[order][:-1])):
+        return None
+    return blocks, blocks.arr[order]
+
+
+def _fast_atom_snapshots(path: PathLike) -> list[Snapshot] | None:
+    """read_dump's snapshots from one parse, each sorted by id; None where the validating reader must
+    read the file."""
+    if (parsed := _atoms_by_id(path)) is None:
+        return None
+    blocks, arr = parsed
+    return [Snapshot(timestep=int(ts), box_m=_read_only(blocks.boxes[k]),
+                     atoms=_to_frame(arr[blocks.rows[k]:blocks.rows[k + 1]], blocks.names, _INT_ATOM_COLUMNS),
+                     boundary=blocks.boundaries[k]) for k, ts in enumerate(blocks.timesteps)]
 
 
 # --------------------------------------------------------------------------- dump custom
@@ -727,21 +733,13 @@ def read_dump_stacked(path: PathLike, *, allow_nan: bool = False) -> pd.DataFram
 
 
 def _stacked_well_formed(path: PathLike) -> pd.DataFrame | None:
-    """read_dump_stacked's frame from one parse (_well_formed), sorted by id within each snapshot; None
-    where the validating reader must read the file (and name its fault, with its line)."""
-    blocks = _well_formed(path, "atoms")
-    if blocks is None:
+    """read_dump_stacked's frame from one parse, sorted by id within each snapshot; None where the
+    validating reader must read the file (and name its fault, with its line)."""
+    if (parsed := _atoms_by_id(path)) is None:
         return None
-    arr, header = blocks.arr, blocks.names
-    block = np.repeat(np.arange(len(blocks.timesteps)), np.diff(blocks.rows))
-    if "id" in header:
-        ids = arr[:, header.index("id")]
-        order = np.lexsort((ids, block))
-        if np.any((block[order][1:] == block[order][:-1]) & (ids[order][1:] == ids[order][:-1])):
-            return None  # an atom twice in one snapshot
-        arr, block = arr[order], block[order]
-    frame = _to_frame(arr, header, _INT_ATOM_COLUMNS)
-    frame["timestep"] = blocks.timesteps[block]
+    blocks, arr = parsed
+    frame = _to_frame(arr, blocks.names, _INT_ATOM_COLUMNS)
+    frame["timestep"] = np.repeat(blocks.timesteps, np.diff(blocks.rows))
     return frame
 
 

@@ -19,6 +19,7 @@ import re
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 
 from .dumps import DumpFormatError, read_dump
 from .kinematics import kinetic_energy_j
@@ -101,7 +102,7 @@ def impact_problem(full_dump: Path, n_atoms: int, last_steps: dict[str, list[int
     return None
 
 
-def _snapshot_problem(a, timestep: int, n_atoms: int, energy_budget_j: float,
+def _snapshot_problem(a: pd.DataFrame, timestep: int, n_atoms: int, energy_budget_j: float,
                       d_mean_m: float) -> tuple[str, str] | None:
     """The first check one full snapshot (in the monolayer's axes) fails, or None."""
     if len(a) != n_atoms:
