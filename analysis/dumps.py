@@ -34,6 +34,7 @@ This module must not import the ``campaign`` package.
 
 from __future__ import annotations
 
+import dataclasses
 import gzip
 import io
 import itertools
@@ -587,7 +588,7 @@ def _well_formed(path: PathLike, kind: str, columns: Sequence[str] | None = None
     reading them snapshot by snapshot was most of the campaign's own work. The checks are the validating
     reader's: the headers in order, the counts, finite orthogonal boxes, the same columns in every
     snapshot, numbers only and all finite (a non-finite value, allowed or not, is left to it), integers
-    where they must be, no atom twice in a snapshot. `last_only`: only the last snapshot is parsed (the
+    where they must be (an atom twice in a snapshot: _atoms_by_id). `last_only`: only the last snapshot is parsed (the
     others' headers and counts are still checked), and the result holds it alone."""
     k = _Kind.of(kind)
     int_cols = _INT_ATOM_COLUMNS if kind == "atoms" else _INT_LOCAL_COLUMNS
@@ -656,31 +657,28 @@ def _read_only(box: np.ndarray) -> np.ndarray:
     return box
 
 
-def _atoms_by_id(path: PathLike) -> tuple[_Blocks, np.ndarray] | None:
-    """An atoms dump from one parse (_well_formed) and its rows sorted by id within each snapshot (file
-    order without an id column; each snapshot keeps its rows, `rows`, in the sorted array); None where the
-    validating reader must read the file (and name its fault, an atom twice in a snapshot among them)."""
+def _atoms_by_id(path: PathLike) -> _Blocks | None:
+    """An atoms dump from one parse (_well_formed), its rows sorted by id within each snapshot (file order
+    without an id column; each snapshot keeps its `rows`); None where the validating reader must read the
+    file (and name its fault, an atom twice in a snapshot among them)."""
     blocks = _well_formed(path, "atoms")
-    if blocks is None:
-        return None
-    if "id" not in blocks.names:
-        return blocks, blocks.arr
+    if blocks is None or "id" not in blocks.names:
+        return blocks
     block = np.repeat(np.arange(len(blocks.timesteps)), np.diff(blocks.rows))
     ids = blocks.arr[:, blocks.names.index("id")]
     order = np.lexsort((ids, block))
     if np.any((block[order][1:] == block[order][:-1]) & (ids[order][1:] == ids[order][:-1])):
         return None
-    return blocks, blocks.arr[order]
+    return dataclasses.replace(blocks, arr=blocks.arr[order])
 
 
 def _fast_atom_snapshots(path: PathLike) -> list[Snapshot] | None:
     """read_dump's snapshots from one parse, each sorted by id; None where the validating reader must
     read the file."""
-    if (parsed := _atoms_by_id(path)) is None:
+    if (blocks := _atoms_by_id(path)) is None:
         return None
-    blocks, arr = parsed
     return [Snapshot(timestep=int(ts), box_m=_read_only(blocks.boxes[k]),
-                     atoms=_to_frame(arr[blocks.rows[k]:blocks.rows[k + 1]], blocks.names, _INT_ATOM_COLUMNS),
+                     atoms=_to_frame(blocks.block(k), blocks.names, _INT_ATOM_COLUMNS),
                      boundary=blocks.boundaries[k]) for k, ts in enumerate(blocks.timesteps)]
 
 
@@ -735,10 +733,9 @@ def read_dump_stacked(path: PathLike, *, allow_nan: bool = False) -> pd.DataFram
 def _stacked_well_formed(path: PathLike) -> pd.DataFrame | None:
     """read_dump_stacked's frame from one parse, sorted by id within each snapshot; None where the
     validating reader must read the file (and name its fault, with its line)."""
-    if (parsed := _atoms_by_id(path)) is None:
+    if (blocks := _atoms_by_id(path)) is None:
         return None
-    blocks, arr = parsed
-    frame = _to_frame(arr, blocks.names, _INT_ATOM_COLUMNS)
+    frame = _to_frame(blocks.arr, blocks.names, _INT_ATOM_COLUMNS)
     frame["timestep"] = np.repeat(blocks.timesteps, np.diff(blocks.rows))
     return frame
 
