@@ -6,7 +6,7 @@ SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 JOBS    ?= $(shell nproc)
 NICE    ?= nice -n 19
 
-.PHONY: setup liggghts demo test test-fast coverage mutation inputs sweep bench validate reproduction clean slurm-up slurm-down converge
+.PHONY: setup liggghts demo test test-fast coverage mutation inputs sweep bench validate reproduction clean slurm-up slurm-down converge faithful
 
 setup: liggghts $(VENV)/.installed
 
@@ -74,6 +74,16 @@ bench: setup
 
 converge: setup
 	$(BIN)/campaign converge sweeps/convergence.yaml -j $(JOBS)
+
+# the faithful rung against the defaults, resumed across sessions and machines: the finished impacts of
+# earlier ones are imported from FAITHFUL_RUNS (not run again), and every finished one is written back
+# there, to be committed (campaign/archive.py)
+FAITHFUL_RUNS := docs/results/convergence_faithful_runs.csv
+faithful: setup
+	$(BIN)/campaign converge sweeps/convergence_faithful.yaml --rungs 'faithful,dun2022' -j $(JOBS) \
+	  $(if $(wildcard $(FAITHFUL_RUNS)),--import $(FAITHFUL_RUNS)); status=$$?; \
+	  mkdir -p $(dir $(FAITHFUL_RUNS)); cp runs/convergence_faithful/tables/convergence_runs.csv $(FAITHFUL_RUNS); \
+	  exit $$status
 
 slurm-up:
 	bash scripts/slurm-cluster.sh up

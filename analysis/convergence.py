@@ -8,7 +8,8 @@ interval is not estimated (NaN), never a t-interval with one degree of freedom. 
 `point_key` (the bed seed and impact point a pair sits on, shared by every V_in and w of a repeat), the
 interval is also given over points (n_points, point_half_width): pairs on one point share its surface
 and are not independent. The cost is a ratio on
-the same pairs: CPU seconds of the reference over those of the rung.
+the same pairs: CPU seconds of the reference over those of the rung, over the pairs whose two impacts
+ran on one machine (`ran_on`, when the rows carry it: rows imported from another workspace keep theirs).
 """
 
 from __future__ import annotations
@@ -102,12 +103,13 @@ def convergence_table(rows: pd.DataFrame, observables: list[str] | None = None,
         common = mine.index.intersection(ref.index)
         paired = mine.loc[common].merge(ref.loc[common], left_index=True, right_index=True, suffixes=("", "_ref"))
         for group, sub in _groups(paired, list(by)) if len(paired) else []:
-            cpu, cpu_ref = sub.cpu_time_s.sum(), sub.cpu_time_s_ref.sum()
-            cost = {"impacts_paired": len(sub),
-                    "cpu_s_per_impact": float(sub.cpu_time_s.mean()),
-                    "reference_cpu_s_per_impact": float(sub.cpu_time_s_ref.mean()),
-                    "wall_s_per_impact": float(sub.wall_time_s.mean()),
-                    "reference_wall_s_per_impact": float(sub.wall_time_s_ref.mean()),
+            timed = sub[sub.ran_on == sub.ran_on_ref] if "ran_on" in sub else sub
+            cpu, cpu_ref = timed.cpu_time_s.sum(), timed.cpu_time_s_ref.sum()
+            cost = {"impacts_paired": len(sub), "cost_pairs": len(timed),
+                    "cpu_s_per_impact": float(timed.cpu_time_s.mean()),
+                    "reference_cpu_s_per_impact": float(timed.cpu_time_s_ref.mean()),
+                    "wall_s_per_impact": float(timed.wall_time_s.mean()),
+                    "reference_wall_s_per_impact": float(timed.wall_time_s_ref.mean()),
                     "speedup_cpu": float(cpu_ref / cpu) if cpu > 0 else math.nan}
             for obs in observables:
                 if obs not in sub or f"{obs}_ref" not in sub:

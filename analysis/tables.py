@@ -37,7 +37,9 @@ def _flatten(prefix: str, value: Any, out: dict[str, Any]) -> None:
 
 
 COST_COLUMNS = ["wall_time_s", "cpu_time_s", "peak_memory_mb"]
-"""What a run cost, from its status.json (s, CPU s, MB): the convergence study's speed axis."""
+"""What a run cost, from its status.json (s, CPU s, MB): the convergence study's speed axis. With them
+`ran_on`, the machine's boot id (or "unrecorded" for runs older than that record): costs are compared
+only between runs that ran on one machine."""
 
 
 def run_row(statepoint: dict[str, Any], splash: dict[str, Any], status: dict[str, Any] | None = None) -> dict[str, Any]:
@@ -65,6 +67,7 @@ def run_row(statepoint: dict[str, Any], splash: dict[str, Any], status: dict[str
     status = status or {}
     for key in COST_COLUMNS:
         row[key] = status.get(key)
+    row["ran_on"] = status.get("boot_id") or status.get("host") or "unrecorded"
     for key, value in (status.get("cost") or {}).items():
         row[f"cost.{key}"] = value
     return row

@@ -76,6 +76,10 @@ def _parser() -> argparse.ArgumentParser:
                       "the tables still show every rung that has finished runs")
     conv.add_argument("--no-run", action="store_true",
                       help="only rebuild the convergence tables and figure from what has finished")
+    conv.add_argument("--import", dest="imports", metavar="FILE", action="append", default=None,
+                      help="finished impacts of an earlier study (its tables/convergence_runs.csv, e.g. from "
+                      "another machine): used for the runs of the same id this workspace has not finished, "
+                      "which are then not run; repeatable")
     conv.add_argument("--reference", metavar="RUNG", default=None,
                       help="compare with this rung where the sweep compares with the faithful one (when the "
                       "faithful rung could not be afforded, the stiffest rung that ran); rungs with their own "

@@ -167,8 +167,25 @@ def _workspace_flag(args: argparse.Namespace) -> str:
     return f" --workspace {args.workspace}" if args.workspace else ""
 
 
+def _say_imported(imported: pd.DataFrame, ours: set[str], files: list[str]) -> None:
+    """How many imported rows the study uses, and how many were analysed by other analysis code than
+    today's (their dumps stayed behind, so they cannot be analysed again here)."""
+    from analysis.version import analysis_code_hash
+
+    used = imported[imported.run_id.isin(ours)]
+    print(f"convergence study: {len(used)} finished impacts imported from {', '.join(files)} "
+          f"({len(imported) - len(used)} not in this study, ignored)", file=sys.stderr)
+    if "analysis_code" in used:
+        older = int((used.analysis_code != analysis_code_hash()).sum())
+        if older:
+            print(f"convergence study: {older} of them were analysed by another version of analysis/ than "
+                  "this one (their analysis_code differs; their dumps are not here to analyse again)",
+                  file=sys.stderr)
+
+
 def cmd_converge(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     """Every rung's runs (resumable, as `campaign run`), then tables/convergence.* and the figure."""
+    from .archive import read_imports, without_imported
     from .converge import make_study, split_rung_patterns, write_convergence
 
     if plan.sweep.convergence is None:
@@ -184,21 +201,24 @@ def cmd_converge(plan: Plan, root: Path, args: argparse.Namespace) -> int:
         if args.reference not in names:
             raise UsageError(f"--reference {args.reference} is not a rung (rungs: {', '.join(names)})")
         study = dataclasses.replace(study, faithful=args.reference)
+    imported = read_imports(args.imports or [])
+    if args.imports:
+        _say_imported(imported, {r.id for r in merged.impacts}, args.imports)
     ws = Workspace(root)
     outcome = CampaignOutcome()
     with ws.lock():
         if not args.no_run:
             liggghts_path()
             atomic_write_json(root / SWEEP, plan.sweep.model_dump())
-            todo = selected.merged_plan()
+            todo = without_imported(selected.merged_plan(), set(imported.run_id))
             print(f"convergence study: running {len(selected.rungs)} of {len(study.rungs)} rungs, "
                   f"{len(todo.impacts)} impacts on {len(todo.beds)} beds", file=sys.stderr)
             outcome = LocalExecutor(jobs=args.jobs).run(todo, ws)
         _tables_after(merged, ws)
-        result = write_convergence(study, ws)
+        result = write_convergence(study, ws, imported)
     print(result["markdown"])
     print("beds (packing and preparation cost, paired by seed and moisture):\n" + result["beds_markdown"])
-    print(f"tables: {ws.tables_dir}/convergence.csv, .parquet, .md, convergence_beds.*"
+    print(f"tables: {ws.tables_dir}/convergence.csv, .parquet, .md, convergence_beds.*, convergence_runs.*"
           + (f"; figure: {result['figure']}" if result["figure"] else ""))
     return EXIT_OK if outcome.ok else EXIT_RUN_FAILED
 

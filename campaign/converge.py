@@ -180,20 +180,38 @@ def write_bed_convergence(study: Study, ws: Workspace) -> str:
     return md
 
 
-def write_convergence(study: Study, ws: Workspace) -> dict[str, Any]:
-    """tables/convergence.{csv,parquet,md} and figures/convergence.png from the finished impacts; with
-    more than one moisture, each moisture's own table (in convergence.md) and figure too."""
+def study_rows(study: Study, ws: Workspace, imported: pd.DataFrame | None = None) -> pd.DataFrame:
+    """One row per (rung, finished impact): the membership joined with this workspace's finished runs
+    and, for the runs it has not finished, the imported rows (campaign/archive.py)."""
+    from analysis.tables import runs_table
+
+    from .archive import with_imports
+
+    members = study.membership()
+    runs = runs_table([ws.impact_dir(i) for i in members.run_id.unique()])
+    if imported is not None and not imported.empty:
+        imported = imported[imported.run_id.isin(set(members.run_id))]
+    runs = with_imports(runs, imported)
+    if runs.empty:
+        return pd.DataFrame()
+    return members.merge(runs.drop(columns=["bed_id"], errors="ignore"), on="run_id", how="inner")
+
+
+def write_convergence(study: Study, ws: Workspace, imported: pd.DataFrame | None = None) -> dict[str, Any]:
+    """tables/convergence.{csv,parquet,md} and figures/convergence.png from the finished impacts (and
+    the imported ones); with more than one moisture, each moisture's own table (in convergence.md) and
+    figure too; tables/convergence_runs.{csv,parquet}, the rows themselves, for a later --import."""
     from analysis.convergence import convergence_table, markdown_table
     from analysis.convergence_plot import plot_convergence
-    from analysis.tables import runs_table, write_frame
+    from analysis.tables import write_frame
 
     members = study.membership()
     beds_md = write_bed_convergence(study, ws)
-    runs = runs_table([ws.impact_dir(i) for i in members.run_id.unique()])
-    if runs.empty:
+    rows = study_rows(study, ws, imported)
+    if rows.empty:
         return {"table": pd.DataFrame(), "markdown": "(no finished impacts)\n", "figure": None,
                 "beds_markdown": beds_md}
-    rows = members.merge(runs.drop(columns=["bed_id"]), on="run_id", how="inner")
+    write_frame(rows, ws.tables_dir, "convergence_runs")
     table = convergence_table(rows)
     if not table.empty:
         table = table.merge(bed_costs(study, ws), on="rung", how="left")

@@ -315,10 +315,20 @@ def launch(ws: Workspace, run_dir: Path, deck: str, attempt: int) -> tuple[Any, 
     ws.set_status(run_dir, state=RUNNING, attempt=attempt, started=now(), pid=os.getpid(), host=platform.node())
     result = run_liggghts(run_dir, deck)
     cost = run_cost(run_dir / LOG)
-    return result, {"attempt": attempt, "finished": now(), "wall_time_s": result.wall_time_s,
+    return result, {"attempt": attempt, "finished": now(), "host": platform.node(), "boot_id": boot_id(),
+                    "wall_time_s": result.wall_time_s,
                     "tool_time_s": prepared, "_after_liggghts": time.monotonic(),
                     "cpu_time_s": result.cpu_time_s, "peak_memory_mb": result.peak_memory_mb,
                     "returncode": result.returncode, **({"cost": cost.as_record()} if cost else {})}
+
+
+def boot_id() -> str | None:
+    """This machine since its last boot (the kernel's boot id): two runs' CPU seconds are a fair ratio
+    only when they ran on one machine, and hosts of cloud VMs share names ("vm")."""
+    try:
+        return Path("/proc/sys/kernel/random/boot_id").read_text().strip() or None
+    except OSError:
+        return None
 
 
 def finish(ws: Workspace, run_dir: Path, status: dict[str, Any]) -> None:

@@ -52,6 +52,9 @@ def test_smoke_runs_end_to_end(smoke_ws):
     sp = json.loads(next((ws / "impacts").glob("*/statepoint.json")).read_text())
     assert sp["binary_version"].startswith("LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0")
     assert sp["template_hash"] and sp["shortcuts"]["geometry"] == "monolayer"
+    # and where it ran: the machine since its boot, so costs of two machines are never made a ratio
+    boot = Path("/proc/sys/kernel/random/boot_id").read_text().strip()
+    assert {s.get("boot_id") for s in statuses(ws).values()} == {boot} and set(runs.ran_on) == {boot}
     # the campaign's own wall time is a record: its first line is the run that did the 4 impacts
     history = pd.read_csv(ws / "history.csv")
     first_run = history.iloc[0]
