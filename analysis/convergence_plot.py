@@ -23,6 +23,15 @@ LABELS = {"e_r": "e_r", "n_ej": "N_ej", "v_ej_launch": "V_ej (launch)", "v_ej_al
           "tension_total_n": "tension (sum)", "tension_chain_mean_grains": "tension chain length"}
 
 
+def cost_tick_subs(costs: pd.Series) -> tuple[float, ...]:
+    """Where the cost axis gets labelled ticks in each decade: 1, 2 and 5 where the rungs span less than
+    two decades of CPU seconds (decade ticks alone would leave the axis unlabelled), over more the
+    decades only (else a panel 4 cm wide prints "1000" into "2000")."""
+    costs = costs[costs > 0]
+    span = math.log10(costs.max() / costs.min()) if len(costs) else 0.0
+    return (1.0,) if span > 2 else (1.0, 2.0, 5.0)
+
+
 def plot_convergence(table: pd.DataFrame, out_path: Path, group: str = "all") -> Path | None:
     """Draw the pooled (or one group's) rows of a convergence table; None if it holds none."""
     rows = table[table.group == group]
@@ -37,6 +46,7 @@ def plot_convergence(table: pd.DataFrame, out_path: Path, group: str = "all") ->
     rungs = list(dict.fromkeys(rows.rung))
     colours = {r: f"C{i % 10}" for i, r in enumerate(rungs)}
     markers = {r: "osD^v<>ph*"[i // 10 % 10] for i, r in enumerate(rungs)}
+    subs = cost_tick_subs(rows.cpu_s_per_impact)
     for ax, obs in zip(axes.flat, observables):
         sub = rows[rows.observable == obs]
         ax.axhspan(-100 * TOLERANCE, 100 * TOLERANCE, color="0.92", zorder=0)
@@ -51,9 +61,7 @@ def plot_convergence(table: pd.DataFrame, out_path: Path, group: str = "all") ->
             ax.errorbar([x], [y], yerr=[err] if filled else None, fmt=markers[r.rung], ms=6, capsize=3,
                         color=colours[r.rung], mfc=colours[r.rung] if filled else "white")
         ax.set_xscale("log")
-        # 1-2-5 ticks with plain numbers: a study's rungs often span less than a decade of cost, where
-        # decade ticks alone leave the axis unlabelled
-        ax.xaxis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+        ax.xaxis.set_major_locator(LogLocator(base=10, subs=subs))
         ax.xaxis.set_major_formatter(FormatStrFormatter("%g"))
         ax.xaxis.set_minor_formatter(NullFormatter())
         ax.set_title(LABELS.get(obs, obs))

@@ -252,3 +252,14 @@ def test_each_moisture_and_each_speed_also_gets_its_own_group():
     assert table.loc["w=0"].diff_mean == pytest.approx(shift[:6].mean()) and not table.loc["w=0"].zero_in_ci
     assert math.isnan(table.loc["w=0"].incident_velocity) and table.loc["V_in=5"].n_pairs == 4
     assert math.isnan(table.loc["V_in=5"].moisture)
+
+
+def test_the_cost_axis_labels_decades_only_over_more_than_two_decades(tmp_path):
+    from analysis.convergence_plot import cost_tick_subs, plot_convergence
+
+    assert cost_tick_subs(pd.Series([5.1, 1934.0])) == (1.0,)  # the defaults against the faithful rung
+    assert cost_tick_subs(pd.Series([20.0, 150.0, np.nan, 0.0])) == (1.0, 2.0, 5.0)
+    assert cost_tick_subs(pd.Series([], dtype=float)) == (1.0, 2.0, 5.0)
+    rows, _ = _rows()
+    out = plot_convergence(convergence_table(rows, observables=["e_r", "n_ej"]), tmp_path / "c.png")
+    assert out is not None and out.stat().st_size > 1000
