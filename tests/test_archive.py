@@ -129,3 +129,15 @@ def test_a_bad_import_stops_converge_before_anything_runs(tmp_path, capsys):
     code = main(["converge", str(STUDY), "--workspace", str(ws), "--import", str(tmp_path / "none.csv")])
     assert code == 2 and "none.csv: no such file" in capsys.readouterr().err
     assert not (ws / "impacts").exists()
+
+
+def test_the_committed_faithful_impacts_are_runs_of_the_shipped_study():
+    """docs/results/convergence_faithful_runs.csv holds the faithful impacts of earlier sessions: a change
+    that re-keys the study's runs (a default, a setting) would leave them unused, and rerun for hours."""
+    archive = SWEEPS.parent / "docs" / "results" / "convergence_faithful_runs.csv"
+    rows = read_imports([archive])
+    members = make_study(load_sweep(STUDY)).membership()
+    assert set(rows.run_id) <= set(members.run_id)
+    faithful = set(members[members.rung == "faithful"].run_id)
+    assert len(set(rows.run_id) & faithful) >= 4
+    assert (rows[rows.run_id.isin(faithful)].cpu_time_s > 1000).all()  # 70 GPa, every grain, t_c/10
