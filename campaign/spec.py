@@ -429,6 +429,10 @@ class Rung(Section):
     compare_to: str | None = Field(
         None, description="name of the rung whose impacts this one is paired with; null: the faithful rung"
     )
+    like: str | None = Field(
+        None, description="name of an earlier rung whose settings this one starts from (its own settings "
+        "over them), so a rung that adds one cut to another need not repeat the other's settings"
+    )
 
 
 class Convergence(Section):
@@ -635,9 +639,12 @@ def expand_rungs(sweep: Sweep) -> list[tuple[str, str | None, dict[str, Any]]]:
     """(name, compare_to, settings) of every rung, list-valued numerical settings expanded into one
     rung per combination, named `name[field=value,...]`."""
     out = []
+    declared: dict[str, dict[str, Any]] = {}
     for rung in sweep.convergence.rungs if sweep.convergence else []:
-        lists = {k: v for k, v in rung.settings.items() if is_rung_setting(k) and isinstance(v, list)}
-        fixed = {k: v for k, v in rung.settings.items() if k not in lists}
+        own = {**declared.get(rung.like or "", {}), **rung.settings}
+        declared[rung.name] = own
+        lists = {k: v for k, v in own.items() if is_rung_setting(k) and isinstance(v, list)}
+        fixed = {k: v for k, v in own.items() if k not in lists}
         if not lists:
             out.append((rung.name, rung.compare_to, fixed))
             continue
@@ -660,6 +667,10 @@ def rung_problems(sweep: Sweep) -> list[str]:
         return []
     problems = []
     for i, rung in enumerate(conv.rungs):
+        earlier = [r.name for r in conv.rungs[:i]]
+        if rung.like is not None and rung.like not in earlier:
+            problems.append(f"convergence.rungs.{i}.like: {rung.like!r} is not an earlier rung's name "
+                            f"(earlier rungs: {', '.join(earlier) or 'none'})")
         for key in rung.settings:
             section, _, field = key.partition(".")
             if section not in SECTIONS or field not in type(getattr(sweep, section)).model_fields:

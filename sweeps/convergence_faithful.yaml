@@ -38,27 +38,15 @@ convergence:
         shortcuts.frozen_distance_diameters: 25
         shortcuts.flight: closed_form
     - name: default
+      like: default_kept
       settings:
-        numerics.max_overlap_fraction: 0.1
-        numerics.timestep_fraction: 0.2
-        numerics.neighbor_skin_diameters: 1.0
-        shortcuts.frozen_depth_diameters: 20
-        shortcuts.frozen_distance_diameters: 25
         shortcuts.frozen_shell_diameters: 5
-        shortcuts.flight: closed_form
     # The dun2022 defaults of 2026-12-22: those of 2026-12-16 above, with the grains at rest asleep 10 ms
     # after the impact and the relaxation from the soft base bed at t_c/5 (the drop is shared by every
-    # rung). Run against the faithful rung alone: campaign converge sweeps/convergence_faithful.yaml
-    # --rungs 'faithful,dun2022' -j 2
+    # rung). Run against the faithful rung alone: make faithful
     - name: dun2022
+      like: default
       settings:
-        numerics.max_overlap_fraction: 0.1
-        numerics.timestep_fraction: 0.2
-        numerics.neighbor_skin_diameters: 1.0
-        shortcuts.frozen_depth_diameters: 20
-        shortcuts.frozen_distance_diameters: 25
-        shortcuts.frozen_shell_diameters: 5
-        shortcuts.flight: closed_form
         bed.relax_timestep_fraction: 0.2
         shortcuts.sleep_after_impact_s: 0.01
         shortcuts.sleep_speed_m_s: 1.0e-3

@@ -42,11 +42,29 @@ def test_list_settings_make_one_rung_per_combination(sweep_dict):
     ({"name": "x", "settings": {"numerics.timestep_fraction": -1}}, "convergence.rungs.x.numerics.timestep_fraction"),
     ({"name": "x", "compare_to": "nobody"}, "'nobody' is not a rung name"),
     ({"name": "ref"}, "used twice"),
+    ({"name": "x", "like": "nobody"}, "convergence.rungs.1.like: 'nobody' is not an earlier rung's name"),
 ])
 def test_bad_rungs_are_refused_naming_the_field(sweep_dict, rung, message):
     with pytest.raises(SpecError) as err:
         parse_sweep(ladder(sweep_dict, [{"name": "ref"}, rung]))
     assert message in str(err.value)
+
+
+def test_a_rung_like_an_earlier_one_starts_from_its_settings(sweep_dict):
+    sweep = parse_sweep(ladder(sweep_dict, [
+        {"name": "ref"},
+        {"name": "cut", "settings": {"numerics.timestep_fraction": 0.2, "shortcuts.flight": "closed_form"}},
+        {"name": "cut_dt", "like": "cut", "settings": {"numerics.timestep_fraction": [0.05, 0.1]}},
+        {"name": "cut_deep", "like": "cut", "settings": {"shortcuts.frozen_depth_diameters": 20}},
+    ]))
+    rungs = {name: settings for name, _, settings in expand_rungs(sweep)}
+    assert rungs["cut_deep"] == {"numerics.timestep_fraction": 0.2, "shortcuts.flight": "closed_form",
+                                 "shortcuts.frozen_depth_diameters": 20}
+    assert rungs["cut_dt[timestep_fraction=0.05]"] == {"numerics.timestep_fraction": 0.05,
+                                                        "shortcuts.flight": "closed_form"}
+    assert rungs["cut"] == {"numerics.timestep_fraction": 0.2, "shortcuts.flight": "closed_form"}
+    with pytest.raises(SpecError, match=r"rungs.0.like: 'cut' is not an earlier rung's name \(earlier rungs: none\)"):
+        parse_sweep(ladder(sweep_dict, [{"name": "ref", "like": "cut"}, {"name": "cut"}]))
 
 
 def test_faithful_must_be_a_rung(sweep_dict):
