@@ -1,25 +1,28 @@
 # The faithful rung measured: the paper's E = 70 GPa (hard_particles yes), every grain active,
 # dt = t_c/10, the flight integrated by LIGGGHTS, against the dun2022 defaults on the same impacts of
-# one soft-settled bed (V_in = 1, 5 and 7 m/s, dry and w = 0.03, at the same 2 impact points), all
-# rungs in one invocation so their costs are a ratio taken at the same load. A dry faithful impact
-# costs about 30-35 minutes of one core, so the 12 faithful impacts are more than a session: the
-# finished ones are kept in docs/results/convergence_faithful_runs.csv and a later session (another
-# machine) imports them and runs only the rest (campaign/archive.py):
+# one soft-settled bed (V_in = 1, 5 and 7 m/s, dry and w = 0.03, at the same 5 seeded impact points:
+# the 5 impacts per point the issue asks for), all rungs in one invocation so their costs are a ratio
+# taken at the same load. A dry faithful impact costs about 30-50 minutes of one core, so the 30
+# faithful impacts are several sessions: the finished ones are kept in
+# docs/results/convergence_faithful_runs.csv, and a later session (another machine) imports them and
+# runs only the rest (campaign/archive.py), impact point by impact point (repeat 0 of every V_in and w
+# first):
 #   make faithful
 # which is
 #   campaign converge sweeps/convergence_faithful.yaml --rungs 'faithful,dun2022' \
 #     --import docs/results/convergence_faithful_runs.csv -j 2
 #   cp runs/convergence_faithful/tables/convergence_runs.csv docs/results/convergence_faithful_runs.csv
-# Pairs on one impact point share its surface: the tables also give the interval over points. The
-# errors of the defaults at other points come from sweeps/convergence.yaml and convergence_quick.yaml.
-# The wet faithful bed is the faithful dry bed wetted at 70 GPa.
+# More repeats keep the finished runs (a run's id leaves impact.repeats out). Pairs on one impact point
+# share its surface: the tables also give the interval over points. The errors of the defaults at other
+# points come from sweeps/convergence.yaml and convergence_quick.yaml. The wet faithful bed is the
+# faithful dry bed wetted at 70 GPa.
 extends: convergence.yaml
 name: convergence_faithful
-description: the faithful rung (70 GPa, all active, t_c/10) against the dun2022 defaults of 2026-12-16 (default) and of 2026-12-22 (dun2022) and them with every frozen grain kept (default_kept), 2 paired impacts at each of 1, 5 and 7 m/s, dry and at w = 0.03
+description: the faithful rung (70 GPa, all active, t_c/10) against the dun2022 defaults of 2026-12-16 (default) and of 2026-12-22 (dun2022) and them with every frozen grain kept (default_kept), 5 paired impacts at each of 1, 5 and 7 m/s, dry and at w = 0.03
 
 impact:
   incident_velocity_m_s: [1, 5, 7]
-  repeats: 2
+  repeats: 5
 
 liquid:
   moisture: [0, 0.03]
