@@ -174,7 +174,8 @@ def _say_imported(imported: pd.DataFrame, ours: set[str], files: list[str]) -> N
 
     used = imported[imported.run_id.isin(ours)]
     print(f"convergence study: {len(used)} finished impacts imported from {', '.join(files)} "
-          f"({len(imported) - len(used)} not in this study, ignored)", file=sys.stderr)
+          f"({len(imported) - len(used)} not in this study, ignored; where this workspace finished the "
+          "same run, its own wins)", file=sys.stderr)
     if "analysis_code" in used:
         older = int((used.analysis_code != analysis_code_hash()).sum())
         if older:

@@ -114,7 +114,7 @@ def test_converge_no_run_tables_the_imported_impacts_and_writes_them_back(tmp_pa
     code = main(["converge", str(STUDY), "--workspace", str(ws), "--no-run", "--import", str(archive)])
     err = capsys.readouterr().err
     assert code == 0, err
-    assert f"{len(rows)} finished impacts imported from {archive} (1 not in this study, ignored)" in err
+    assert f"{len(rows)} finished impacts imported from {archive} (1 not in this study, ignored;" in err
     table = pd.read_csv(ws / "tables" / "convergence.csv")
     pooled = table.query("rung == 'dun2022' and group == 'all' and observable == 'e_r'").iloc[0]
     assert pooled.n_pairs == len(rows) // 2 and pooled.speedup_cpu == pytest.approx(400.0)
