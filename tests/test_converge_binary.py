@@ -43,3 +43,19 @@ def test_a_two_rung_ladder_runs_pairs_and_draws(tmp_path):
                             "--no-run"], cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert again.returncode == 0, again.stderr
     pd.testing.assert_frame_equal(pd.read_csv(ws / "tables" / "convergence.csv"), table)
+    # another workspace (another machine) imports the finished impacts: it runs only what they lack
+    runs = pd.read_csv(ws / "tables" / "convergence_runs.csv")
+    assert len(runs) == 6 and set(runs.source) == {"workspace"} and runs.ran_on.nunique() == 1
+    fine_only = tmp_path / "fine.csv"
+    runs[runs.rung == "fine"].to_csv(fine_only, index=False)
+    other = tmp_path / "other"
+    moved = subprocess.run([sys.executable, "-m", "campaign.cli", "converge", str(path), "--workspace", str(other),
+                            "-j", "2", "--import", str(fine_only)], cwd=ROOT, capture_output=True, text=True,
+                           timeout=600)
+    assert moved.returncode == 0, moved.stderr
+    assert "3 finished impacts imported" in moved.stderr and "running 2 of 2 rungs, 3 impacts" in moved.stderr
+    assert sorted(p.parent.name for p in (other / "impacts").glob("*/status.json")) == \
+        sorted(runs[runs.rung == "coarse"].run_id)  # the fine rung's impacts were not run again
+    table_moved = pd.read_csv(other / "tables" / "convergence.csv")
+    same = ["rung", "observable", "group", "n_pairs", "diff_mean", "diff_half_width", "reference_mean"]
+    pd.testing.assert_frame_equal(table_moved[same], table[same])
