@@ -225,6 +225,21 @@ def busy_fraction(seconds: float = 1.0, stat: Path = Path("/proc/stat")) -> floa
     return 1.0 - (idle1 - idle0) / (total1 - total0) if total1 > total0 else None
 
 
+def cpu_model() -> str | None:
+    """The processor's name: cloud VMs of one name differ in it, and the same faithful impacts have taken
+    1192 and 1870 CPU s on two of them (2026-12-16 and 2026-12-22)."""
+    try:
+        lines = Path("/proc/cpuinfo").read_text().splitlines()
+    except OSError:
+        return None
+    fields = dict(line.split(":", 1) for line in lines[:30] if ":" in line)
+    fields = {k.strip(): v.strip() for k, v in fields.items()}
+    if "model name" not in fields:
+        return None
+    detail = ", ".join(f"{k} {fields[k]}" for k in ("cpu family", "model", "cpu MHz") if k in fields)
+    return f"{fields['model name']} ({detail})" if detail else fields["model name"]
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--skip-scene", action="store_true", help="only the restitution table (seconds)")
@@ -233,8 +248,8 @@ def main(argv: list[str] | None = None) -> int:
     plan = make_plan(load_sweep(SWEEP))
     point = plan.impacts[0].point
     num = derive_numerics(point)
-    report: dict = {"machine_cores": os.cpu_count(), "date": datetime.now(UTC).isoformat(timespec="seconds"),
-                     "busy_fraction_at_start": busy_fraction()}
+    report: dict = {"machine_cores": os.cpu_count(), "cpu_model": cpu_model(),
+                     "date": datetime.now(UTC).isoformat(timespec="seconds"), "busy_fraction_at_start": busy_fraction()}
     if (report["busy_fraction_at_start"] or 0.0) > 0.2:
         print(f"note: {100 * report['busy_fraction_at_start']:.0f}% of the cores were busy at the start: other work "
               "shares them, and the wall times below are longer than on an idle machine")
