@@ -78,6 +78,19 @@ def tension_chains(contacts: pd.DataFrame) -> list[np.ndarray]:
     return [ids[labels == c] for c in range(count)]
 
 
+def under_crater(near: pd.DataFrame, contacts: pd.DataFrame, window_m: float) -> dict[str, float]:
+    """Compression and tension summed over the contacts under the crater: those `near` it along the bed
+    whose midpoint is within window_m / 2 below the bed's highest contact (`contacts`, the whole bed).
+    Every rung integrates these grains (the frozen shortcuts start 20 <d> deep and 25 <d> away), so
+    unlike the whole bed's totals they compare across rungs."""
+    if contacts.empty:
+        return {"compression_near_crater_n": 0.0, "tension_near_crater_n": 0.0}
+    top = max(contacts.z1.max(), contacts.z2.max())
+    box = near[(near.z1 + near.z2) / 2.0 >= top - window_m / 2.0]
+    return {"compression_near_crater_n": float(box.fn[box.fn > 0].sum()),
+            "tension_near_crater_n": float(-box.fn[box.fn < 0].sum())}
+
+
 def network_stats(contacts: pd.DataFrame, length_m: float, target_x_m: float, window_m: float) -> dict[str, Any]:
     """Counts, total and mean magnitudes of compression and tension; tension chains near the crater."""
     comp = contacts[contacts.fn > 0]
@@ -94,6 +107,7 @@ def network_stats(contacts: pd.DataFrame, length_m: float, target_x_m: float, wi
     mid = (contacts.x1 + contacts.x2) / 2.0
     offset = np.mod(mid - target_x_m + length_m / 2.0, length_m) - length_m / 2.0
     near = contacts[np.abs(offset) <= window_m / 2.0]
+    out.update(under_crater(near, contacts, window_m))
     chains = tension_chains(near)
     out["n_tension_chains_near_crater"] = len(chains)
     out["tension_chain_mean_grains"] = float(np.mean([c.size for c in chains])) if chains else math.nan

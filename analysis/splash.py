@@ -35,6 +35,11 @@ Definitions (the same words stand in the README):
   of centres, > 0 compression, < 0 tension (liquid bridges); counts, total and mean magnitude of
   each; tension chains are connected clusters of tension contacts, their length the number of
   grains in a cluster, averaged over the clusters within `chain_window_diameters` of the impact point.
+  The totals over the whole bed count only the contacts a run integrates: frozen grains have none among
+  themselves, so a run with frozen grains has most of the bed's contacts missing (92% of the dry
+  compression of a faithful impact lies where the dun2022 defaults freeze). The network under the
+  crater (`compression_near_crater_n`, `tension_near_crater_n`: the contacts within the chain window
+  along the bed and within half of it below the bed's highest contact) is integrated in every rung.
 - Energy ratio P = m_in V_in^2 / sum_i m_i |v_i|^2 over all grains (incident included) at the last
   full snapshot (t_end), as the paper defines it: kinetic energy before over kinetic energy after.
 """

@@ -165,3 +165,21 @@ def test_crater_window_edges():
     assert narrow["n_tension_chains_near_crater"] == 1
     across = network_stats(_contacts(rows), 1.0, 0.95, 0.25)  # 0.05 is 0.10 from 0.95 across x = 1
     assert across["n_tension_chains_near_crater"] == 1
+
+
+def test_the_network_under_the_crater_is_the_window_along_the_bed_and_half_of_it_below_the_top():
+    # window 0.2 m on a bed 1 m long, impact at x = 0.1; the highest contact is at z = 1.0
+    c = _contacts([[0.10, 1.00, 0.12, 1.00, 1, 2, 2.0, 1e-6],     # under the crater: counted
+                   [0.19, 0.91, 0.19, 0.91, 2, 3, 3.0, 1e-6],     # at both edges (|dx| 0.09, 0.09 deep): counted
+                   [0.10, 0.95, 0.10, 0.95, 3, 4, -0.5, -1e-6],   # a bridge under the crater: counted
+                   [0.10, 0.85, 0.10, 0.85, 4, 5, 7.0, 1e-6],     # too deep (0.15 > 0.1)
+                   [0.10, 0.90, 0.10, 0.86, 5, 6, 11.0, 1e-6],    # its midpoint too deep (0.12)
+                   [0.35, 1.00, 0.35, 1.00, 6, 7, 13.0, 1e-6],    # too far along the bed
+                   [0.95, 0.99, 0.95, 0.99, 7, 8, -17.0, -1e-6],  # across the periodic boundary (dx -0.15): too far
+                   [0.02, 0.99, 0.02, 0.99, 8, 9, -0.25, -1e-6]])  # 0.08 before the impact point: counted
+    out = network_stats(c, 1.0, 0.1, 0.2)
+    assert out["compression_near_crater_n"] == pytest.approx(5.0)
+    assert out["tension_near_crater_n"] == pytest.approx(0.75)
+    assert out["compression_total_n"] == pytest.approx(36.0)  # the whole bed's totals keep every contact
+    empty = network_stats(_contacts([]), 1.0, 0.1, 0.2)
+    assert empty["compression_near_crater_n"] == 0.0 and empty["tension_near_crater_n"] == 0.0
