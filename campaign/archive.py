@@ -19,7 +19,7 @@ from pathlib import Path
 import pandas as pd
 
 from .errors import UsageError
-from .plan import BedRun, Plan
+from .plan import Plan
 
 REQUIRED_COLUMNS = ("run_id", "cpu_time_s", "wall_time_s", "incident_velocity", "moisture")
 """What an imported row must carry to be paired and costed (the observables may be missing: a pair
@@ -72,10 +72,5 @@ def without_imported(plan: Plan, imported_ids: set[str]) -> Plan:
     """The plan without the impacts that imported rows stand for, and without the beds only they used
     (a bed is kept with every bed it is made from)."""
     impacts = [run for run in plan.impacts if run.id not in imported_ids]
-    needed: set[str] = set()
-    for run in impacts:
-        node: BedRun | None = run.bed
-        while node is not None:
-            needed.add(node.id)
-            node = node.parent
+    needed = {bed.id for run in impacts for bed in run.bed.chain()}
     return replace(plan, impacts=impacts, beds=[b for b in plan.beds if b.id in needed])

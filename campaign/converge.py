@@ -122,12 +122,10 @@ def split_rung_patterns(text: str) -> list[str]:
 def bed_chain_cost(ws: Workspace, bed: BedRun) -> dict[str, float]:
     """CPU and wall seconds of a bed and every bed it was made from (its preparation, whole)."""
     cpu = wall = 0.0
-    node: BedRun | None = bed
-    while node is not None:
+    for node in bed.chain():
         status = ws.status(ws.bed_dir(node.id))
         cpu += float(status.get("cpu_time_s") or math.nan)
         wall += float(status.get("wall_time_s") or math.nan)
-        node = node.parent
     return {"bed_cpu_s": cpu, "bed_wall_s": wall}
 
 

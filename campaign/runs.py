@@ -78,6 +78,15 @@ class BedRun:
     def needs(self) -> BedRun | None:
         return self.parent
 
+    def chain(self) -> list[BedRun]:
+        """This bed, then every bed it is made from: what preparing it takes, whole."""
+        beds: list[BedRun] = []
+        node: BedRun | None = self
+        while node is not None:
+            beds.append(node)
+            node = node.parent
+        return beds
+
     def folder(self, ws: Workspace) -> Path:
         return ws.bed_dir(self.id)
 
