@@ -41,6 +41,10 @@ and its half-width is at most this fraction of the reference mean."""
 
 MIN_PAIRS_FOR_INTERVAL = 3
 
+MAX_PAIRS_PLANNED = 10_000
+"""Beyond this many pairs the planning estimate gives up (NaN): the spread is then so large against the
+tolerance that no study here could settle the observable."""
+
 
 def paired_difference(diff: np.ndarray) -> dict[str, float]:
     """Mean of paired differences, its 95% interval half-width (NaN below three pairs) and n."""
@@ -53,6 +57,51 @@ def paired_difference(diff: np.ndarray) -> dict[str, float]:
         half = math.nan
     return {"n_pairs": n, "diff_mean": mean, "diff_half_width": half,
             "diff_ci95_low": mean - half, "diff_ci95_high": mean + half}
+
+
+def pairs_for_half_width(sd: float, target: float) -> float:
+    """How many pairs a study needs for its 95% half-width to reach `target`, if the paired differences
+    keep the spread `sd` seen so far: the smallest n >= 3 with t_{0.975, n-1} sd / sqrt(n) <= target.
+
+    The faithful rung costs half an hour of a core per impact, so this is what tells a user whether to
+    run more of it: an observable whose interval contains zero but is too wide needs this many pairs in
+    all, not an open-ended "more". NaN when the spread is not estimated or the answer exceeds
+    MAX_PAIRS_PLANNED."""
+    if not (math.isfinite(sd) and math.isfinite(target)) or target <= 0:
+        return math.nan
+    if sd == 0:
+        return float(MIN_PAIRS_FOR_INTERVAL)
+
+    def enough(n: int) -> bool:
+        return t_quantile_95(n) * sd / math.sqrt(n) <= target
+
+    low = max(MIN_PAIRS_FOR_INTERVAL, math.ceil((1.959964 * sd / target) ** 2))  # the normal bound
+    if low > MAX_PAIRS_PLANNED:
+        return math.nan
+    if enough(low):
+        return float(low)
+    high = low
+    while not enough(high):  # the half-width falls with n: double, then bisect to the smallest
+        if high >= MAX_PAIRS_PLANNED:
+            return math.nan
+        low, high = high, min(2 * high, MAX_PAIRS_PLANNED)
+    while high - low > 1:
+        mid = (low + high) // 2
+        low, high = (low, mid) if enough(mid) else (mid, high)
+    return float(high)
+
+
+def verdict(stats: dict[str, float], rel: float) -> str:
+    """The criterion's answer for one observable: `within` (the interval contains zero and is at most
+    TOLERANCE of the reference mean wide), `biased` (the interval excludes zero: more pairs only sharpen
+    the bias), `too wide` (contains zero, wider than the tolerance: more pairs may settle it) or
+    `no interval` (fewer than three pairs, or no reference mean to scale by)."""
+    half, low, high = stats["diff_half_width"], stats["diff_ci95_low"], stats["diff_ci95_high"]
+    if not (math.isfinite(half) and math.isfinite(rel)):
+        return "no interval"
+    if not low <= 0 <= high:
+        return "biased"
+    return "within" if half <= TOLERANCE * rel else "too wide"
 
 
 PACKING_OBSERVABLES = ["packing.porosity", "packing.coordination", "packing.surface_roughness_diameters",
@@ -119,9 +168,11 @@ def convergence_table(rows: pd.DataFrame, observables: list[str] | None = None,
                 a = pd.to_numeric(sub[obs], errors="coerce").replace([np.inf, -np.inf], np.nan)
                 b = pd.to_numeric(sub[f"{obs}_ref"], errors="coerce").replace([np.inf, -np.inf], np.nan)
                 both = a.notna() & b.notna()
-                stats = paired_difference((a[both] - b[both]).to_numpy(float))
+                diff = (a[both] - b[both]).to_numpy(float)
+                stats = paired_difference(diff)
                 ref_mean = float(b[both].mean()) if both.any() else math.nan
                 rel = abs(ref_mean) if ref_mean and math.isfinite(ref_mean) else math.nan
+                answer = verdict(stats, rel)
                 points = by_point(a[both] - b[both], sub.loc[both, "point_key"]) if "point_key" in sub else {}
                 out.append({
                     "rung": rung, "reference": reference, "observable": obs, **group, **cost, **stats,
@@ -130,8 +181,10 @@ def convergence_table(rows: pd.DataFrame, observables: list[str] | None = None,
                     "reference_mean": ref_mean, "rung_mean": float(a[both].mean()) if both.any() else math.nan,
                     "rel_diff": stats["diff_mean"] / rel, "rel_half_width": stats["diff_half_width"] / rel,
                     "zero_in_ci": bool(stats["diff_ci95_low"] <= 0 <= stats["diff_ci95_high"]),
-                    "within_tolerance": bool(stats["diff_ci95_low"] <= 0 <= stats["diff_ci95_high"]
-                                             and stats["diff_half_width"] <= TOLERANCE * rel),
+                    "within_tolerance": answer == "within", "verdict": answer,
+                    "pairs_for_tolerance": pairs_for_half_width(
+                        float(np.std(diff, ddof=1)) if diff.size >= MIN_PAIRS_FOR_INTERVAL else math.nan,
+                        TOLERANCE * rel),
                 })
     return pd.DataFrame(out)
 
@@ -157,6 +210,11 @@ def markdown_table(table: pd.DataFrame, settings: dict[str, str], order: list[st
     return "\n".join(lines) + "\n"
 
 
+LEGEND = (f"\\* the interval contains zero but is wider than ± {100 * TOLERANCE:.0f}% of the reference mean "
+          "(with the pairs a study of that spread would need); \\*\\* the interval excludes zero.\n")
+"""What the marks of markdown_table's cells mean, written once under a study's tables."""
+
+
 def _cell(row: pd.Series) -> str:
     if row.rung == row.reference:
         return f"ref {row.reference_mean:.3g} (n={row.n_pairs})"
@@ -169,4 +227,7 @@ def _cell(row: pd.Series) -> str:
         half = row.get("rel_point_half_width", math.nan)
         points = (f"; {int(n_points)} points: ± {100 * half:.1f}%" if math.isfinite(half)
                   else f"; {int(n_points)} points")
+    needed = row.get("pairs_for_tolerance", math.nan)
+    if mark == " *" and math.isfinite(needed):
+        points += f"; ~{int(needed)} pairs for ± {100 * TOLERANCE:.0f}%"
     return f"{100 * row.rel_diff:+.1f} ± {100 * row.rel_half_width:.1f}%{mark} (n={row.n_pairs}{points})"

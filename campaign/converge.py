@@ -199,7 +199,7 @@ def write_convergence(study: Study, ws: Workspace, imported: pd.DataFrame | None
     """tables/convergence.{csv,parquet,md} and figures/convergence.png from the finished impacts (and
     the imported ones); with more than one moisture, each moisture's own table (in convergence.md) and
     figure too; tables/convergence_runs.{csv,parquet}, the rows themselves, for a later --import."""
-    from analysis.convergence import convergence_table, markdown_table
+    from analysis.convergence import LEGEND, convergence_table, markdown_table
     from analysis.convergence_plot import plot_convergence
     from analysis.tables import write_frame
 
@@ -221,6 +221,7 @@ def write_convergence(study: Study, ws: Workspace, imported: pd.DataFrame | None
     moistures = [g for g in dict.fromkeys(table.group) if g.startswith("w=")] if not table.empty else []
     per_moisture = moistures if len(moistures) > 1 else []  # a shortcut may act on wet beds only
     md += "".join(f"\n{g}:\n\n" + markdown_table(table, labels, order, group=g) for g in per_moisture)
+    md += "\n" + LEGEND if not table.empty else ""
     (ws.tables_dir / "convergence.md").write_text(md)
     figure = plot_convergence(table, ws.figures_dir / "convergence.png") if not table.empty else None
     for group in per_moisture:

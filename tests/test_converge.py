@@ -281,3 +281,45 @@ def test_the_cost_axis_labels_decades_only_over_more_than_two_decades(tmp_path):
     rows, _ = _rows()
     out = plot_convergence(convergence_table(rows, observables=["e_r", "n_ej"]), tmp_path / "c.png")
     assert out is not None and out.stat().st_size > 1000
+
+
+def test_pairs_for_half_width_is_the_smallest_n_whose_t_interval_is_narrow_enough():
+    from analysis.convergence import pairs_for_half_width
+
+    n = pairs_for_half_width(1.0, 0.5)
+    assert n == 18  # t_{0.975,17} / sqrt(18) = 0.497; t_{0.975,16} / sqrt(17) = 0.514
+    assert t_quantile_95(18) / math.sqrt(18) <= 0.5 < t_quantile_95(17) / math.sqrt(17)
+    big = pairs_for_half_width(3.0, 0.1)  # past the doubling: bisection gives the exact smallest n
+    assert t_quantile_95(big) * 3.0 / math.sqrt(big) <= 0.1 < t_quantile_95(big - 1) * 3.0 / math.sqrt(big - 1)
+    assert pairs_for_half_width(0.0, 0.1) == 3 and pairs_for_half_width(0.01, 1.0) == 3
+    assert math.isnan(pairs_for_half_width(math.nan, 0.1)) and math.isnan(pairs_for_half_width(1.0, 0.0))
+    assert math.isnan(pairs_for_half_width(1000.0, 1.0))  # beyond any study: no number
+
+
+def test_verdict_tells_a_bias_from_an_interval_too_wide():
+    from analysis.convergence import verdict
+
+    def stats(mean, half):
+        return {"diff_half_width": half, "diff_ci95_low": mean - half, "diff_ci95_high": mean + half}
+
+    assert verdict(stats(0.01, 0.05), 1.0) == "within"
+    assert verdict(stats(0.01, 0.2), 1.0) == "too wide"
+    assert verdict(stats(0.3, 0.2), 1.0) == "biased" and verdict(stats(-0.3, 0.05), 1.0) == "biased"
+    assert verdict(stats(0.0, math.nan), 1.0) == "no interval" and verdict(stats(0.0, 0.1), math.nan) == "no interval"
+
+
+def test_a_too_wide_cell_says_how_many_pairs_would_settle_it():
+    rng = np.random.default_rng(3)
+    base = rng.normal(1.0, 0.05, 6)
+    common = {"incident_velocity": 5, "moisture": 0.0, "pair_key": [f"k{i}" for i in range(6)]}
+    a = pd.DataFrame({**common, "rung": "a", "reference": "a", "n_ej": base, "cpu_time_s": 10.0, "wall_time_s": 10.0})
+    noise = np.array([0.3, -0.3, 0.2, -0.2, 0.1, -0.1])  # mean 0, spread 0.24: too wide at n = 6
+    b = a.assign(rung="b", n_ej=base + noise, cpu_time_s=1.0)
+    table = convergence_table(pd.concat([a, b], ignore_index=True), observables=["n_ej"])
+    row = table.query("rung == 'b' and group == 'all'").iloc[0]
+    assert row.verdict == "too wide" and not row.within_tolerance
+    sd = float(np.std(noise, ddof=1))
+    expected = next(n for n in range(3, 1000) if t_quantile_95(n) * sd / math.sqrt(n) <= 0.1 * base.mean())
+    assert row.pairs_for_tolerance == expected
+    md = markdown_table(table, {}, ["a", "b"])
+    assert f"~{expected} pairs for ± 10%" in md

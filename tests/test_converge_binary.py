@@ -37,7 +37,9 @@ def test_a_two_rung_ladder_runs_pairs_and_draws(tmp_path):
     own = table[(table.rung == "fine") & (table.observable == "e_r") & (table.group == "all")].iloc[0]
     assert own.diff_mean == 0
     assert (ws / "figures" / "convergence.png").stat().st_size > 10_000
-    assert "| coarse |" in (ws / "tables" / "convergence.md").read_text()
+    md = (ws / "tables" / "convergence.md").read_text()
+    assert "| coarse |" in md and md.rstrip().endswith("the interval excludes zero.")  # the marks explained
+    assert set(table.verdict) <= {"within", "too wide", "biased", "no interval"}
     # a second call with --no-run rebuilds the same table without running anything
     again = subprocess.run([sys.executable, "-m", "campaign.cli", "converge", str(path), "--workspace", str(ws),
                             "--no-run"], cwd=ROOT, capture_output=True, text=True, timeout=600)
