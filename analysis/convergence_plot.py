@@ -33,6 +33,24 @@ def cost_tick_subs(costs: pd.Series) -> tuple[float, ...]:
     return (1.0,) if span > 2 else (1.0, 2.0, 5.0)
 
 
+def cost_limits(costs: pd.Series) -> tuple[float, float] | None:
+    """One cost axis for every panel, a little wider than the rungs' costs: a panel with no point would
+    otherwise get matplotlib's default decade and read as another range of costs."""
+    costs = costs[(costs > 0) & costs.map(math.isfinite)]
+    return (float(costs.min()) / 1.6, float(costs.max()) * 1.6) if len(costs) else None
+
+
+def undefined_note(sub: pd.DataFrame) -> str:
+    """What an empty panel says: no relative difference is defined when the reference mean is zero
+    (a wet bed at these speeds has no thresholded crater) or no pair has the observable."""
+    own = sub[sub.rung == sub.reference]
+    n = int(own.n_pairs.max()) if len(own) else 0
+    mean = float(own.reference_mean.iloc[0]) if len(own) else math.nan
+    if n and mean == 0:
+        return f"reference mean 0 in all {n} pairs:\nno relative difference"
+    return "no pair defines it"
+
+
 def plot_convergence(table: pd.DataFrame, out_path: Path, group: str = "all") -> Path | None:
     """Draw the pooled (or one group's) rows of a convergence table; None if it holds none."""
     rows = table[table.group == group]
@@ -48,20 +66,28 @@ def plot_convergence(table: pd.DataFrame, out_path: Path, group: str = "all") ->
     colours = {r: f"C{i % 10}" for i, r in enumerate(rungs)}
     markers = {r: "osD^v<>ph*"[i // 10 % 10] for i, r in enumerate(rungs)}
     subs = cost_tick_subs(rows.cpu_s_per_impact)
+    xlim = cost_limits(rows.cpu_s_per_impact)
     for ax, obs in zip(axes.flat, observables):
         sub = rows[rows.observable == obs]
         ax.axhspan(-100 * TOLERANCE, 100 * TOLERANCE, color="0.92", zorder=0)
         ax.axhline(0.0, color="0.5", lw=0.8)
+        drawn = 0
         for _, r in sub.iterrows():
             x = r.cpu_s_per_impact
             y = 100 * r.rel_diff
             if not (math.isfinite(x) and math.isfinite(y)):
                 continue
+            drawn += 1
             err = 100 * r.rel_half_width
             filled = math.isfinite(err)
             ax.errorbar([x], [y], yerr=[err] if filled else None, fmt=markers[r.rung], ms=6, capsize=3,
                         color=colours[r.rung], mfc=colours[r.rung] if filled else "white")
         ax.set_xscale("log")
+        if xlim:
+            ax.set_xlim(*xlim)
+        if not drawn:
+            ax.text(0.5, 0.5, undefined_note(sub), transform=ax.transAxes, ha="center", va="center",
+                    fontsize=8, color="0.3", wrap=True)
         ax.xaxis.set_major_locator(LogLocator(base=10, subs=subs))
         ax.xaxis.set_major_formatter(FormatStrFormatter("%g"))
         ax.xaxis.set_minor_formatter(NullFormatter())

@@ -323,3 +323,17 @@ def test_a_too_wide_cell_says_how_many_pairs_would_settle_it():
     assert row.pairs_for_tolerance == expected
     md = markdown_table(table, {}, ["a", "b"])
     assert f"~{expected} pairs for ± 10%" in md
+
+
+def test_an_empty_panel_says_why_and_every_panel_shares_the_cost_axis(tmp_path):
+    from analysis.convergence_plot import cost_limits, undefined_note
+
+    low, high = cost_limits(pd.Series([6.0, np.nan, 0.0, 3000.0]))
+    assert low < 6.0 and high > 3000.0 and cost_limits(pd.Series([np.nan])) is None
+    rows, _ = _rows()
+    rows["crater_area_m2"] = 0.0  # a wet bed with no thresholded crater in any pair
+    table = convergence_table(rows, observables=["e_r", "crater_area_m2"])
+    crater = table.query("observable == 'crater_area_m2' and group == 'all'")
+    assert crater.rel_diff.isna().all()
+    assert undefined_note(crater) == "reference mean 0 in all 6 pairs:\nno relative difference"
+    assert undefined_note(crater.iloc[0:0]) == "no pair defines it"
