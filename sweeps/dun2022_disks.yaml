@@ -20,3 +20,5 @@ numerics:
 shortcuts:
   geometry: disks
   sleep_after_impact_s: null   # sleeping grains were measured on the monolayer only
+  wet_sleep_after_impact_s: null   # the wet beds' own look needs a look to refine
+  wet_sleep_speed_m_s: null
