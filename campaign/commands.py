@@ -10,6 +10,7 @@ import argparse
 import dataclasses
 import os
 import platform
+import shlex
 import sys
 import time
 from pathlib import Path
@@ -59,8 +60,9 @@ SLURM_FLAGS = ("slurm_partition", "slurm_time", "slurm_account", "slurm_cpus", "
                "slurm_max_array_size")
 
 
-def executor_for(args: argparse.Namespace) -> Executor:
-    """The executor the command line asks for; SLURM flags without --executor slurm are refused."""
+def executor_for(args: argparse.Namespace, tables_command: str = "report") -> Executor:
+    """The executor the command line asks for; SLURM flags without --executor slurm are refused.
+    `tables_command` is what builds the tables once SLURM's jobs are done (printed as the next step)."""
     if args.jobs < 1:
         raise UsageError("-j/--jobs must be at least 1")
     given = [f"--{k.replace('_', '-')}" for k in SLURM_FLAGS if getattr(args, k) is not None]
@@ -77,7 +79,8 @@ def executor_for(args: argparse.Namespace) -> Executor:
     options = SlurmOptions(partition=args.slurm_partition, time=args.slurm_time, account=args.slurm_account,
                            cpus=1 if args.slurm_cpus is None else args.slurm_cpus, throttle=args.slurm_throttle,
                            max_array_size=args.slurm_max_array_size)
-    return SlurmExecutor(sweep_file=args.sweep, options=options, submit=args.submit, wait=args.wait)
+    return SlurmExecutor(sweep_file=args.sweep, options=options, submit=args.submit, wait=args.wait,
+                         tables_command=tables_command)
 
 
 def cmd_run(plan: Plan, root: Path, args: argparse.Namespace) -> int:
@@ -206,15 +209,22 @@ def cmd_converge(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     if args.imports:
         _say_imported(imported, {r.id for r in merged.impacts}, args.imports)
     ws = Workspace(root)
+    again = "converge --no-run" + "".join(f" --import {shlex.quote(str(f))}" for f in args.imports or [])
+    executor = executor_for(args, tables_command=again)
     outcome = CampaignOutcome()
+    todo = without_imported(selected.merged_plan(), set(imported.run_id))
+    if not args.no_run:
+        print(f"convergence study: running {len(selected.rungs)} of {len(study.rungs)} rungs, "
+              f"{len(todo.impacts)} impacts on {len(todo.beds)} beds", file=sys.stderr)
+    if not args.no_run and not isinstance(executor, LocalExecutor):
+        outcome = executor.run(todo, ws)  # the arrays take the workspace's lock themselves
+        if not outcome.finished:
+            return EXIT_OK
     with ws.lock():
-        if not args.no_run:
+        if not args.no_run and isinstance(executor, LocalExecutor):
             liggghts_path()
             atomic_write_json(root / SWEEP, plan.sweep.model_dump())
-            todo = without_imported(selected.merged_plan(), set(imported.run_id))
-            print(f"convergence study: running {len(selected.rungs)} of {len(study.rungs)} rungs, "
-                  f"{len(todo.impacts)} impacts on {len(todo.beds)} beds", file=sys.stderr)
-            outcome = LocalExecutor(jobs=args.jobs).run(todo, ws)
+            outcome = executor.run(todo, ws)
         _tables_after(merged, ws)
         result = write_convergence(study, ws, imported)
     print(result["markdown"])
@@ -225,9 +235,10 @@ def cmd_converge(plan: Plan, root: Path, args: argparse.Namespace) -> int:
 
 
 def cmd_run_one(plan: Plan, root: Path, args: argparse.Namespace) -> int:
+    from .converge import runnable_plan
     from .executors.slurm import run_one
 
-    return run_one(plan, Workspace(root), bed_id=args.bed, impact_id=args.impact)
+    return run_one(runnable_plan(plan.sweep), Workspace(root), bed_id=args.bed, impact_id=args.impact)
 
 
 def _dry_run(plan: Plan, ws: Workspace) -> int:

@@ -113,6 +113,19 @@ def make_study(sweep: Sweep) -> Study:
     return study
 
 
+def runnable_plan(sweep: Sweep) -> Plan:
+    """Every run a job script of this sweep may ask `campaign run-one` for: the sweep's own plan and,
+    with a convergence block, every rung's beds and impacts (the arrays `campaign converge --executor
+    slurm` writes hold rung runs, which the sweep's own plan does not)."""
+    own = make_plan(sweep)
+    if sweep.convergence is None:
+        return own
+    study = make_study(sweep).merged_plan()
+    beds = {b.id: b for b in [*own.beds, *study.beds]}
+    impacts = {r.id: r for r in [*own.impacts, *study.impacts]}
+    return Plan(sweep=sweep, beds=list(beds.values()), impacts=list(impacts.values()), axes=own.axes)
+
+
 def split_rung_patterns(text: str) -> list[str]:
     """`--rungs` split at its commas, but not at those inside a rung's brackets
     ('overlap05,fast[max_overlap_fraction=0.1,timestep_fraction=0.2]' is two names)."""

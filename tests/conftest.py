@@ -116,3 +116,20 @@ def run_single_impact(sweep: dict, tmp_path: Path, timeout_s: float = 600) -> Pa
 def sweep_dict():
     """A small valid sweep as a dict, to break in tests."""
     return read_yaml((SWEEPS / "smoke.yaml").read_text())
+
+
+def smoke_ladder_file(tmp_path: Path) -> Path:
+    """The smoke scene as a two-rung convergence study (dt = t_c/10 the faithful rung, t_c/5 the other;
+    3 repeats at 2 m/s, dry: 3 pairs on one bed), written to tmp_path/ladder.yaml."""
+    import yaml
+
+    sweep = read_yaml((SWEEPS / "smoke.yaml").read_text())
+    sweep["name"] = "smoke_ladder"
+    sweep["impact"].update(incident_velocity_m_s=[2.0], repeats=3)
+    sweep["liquid"] = {"moisture": [0]}
+    sweep["convergence"] = {"faithful": "fine", "rungs": [
+        {"name": "fine", "settings": {"numerics.timestep_fraction": 0.1}},
+        {"name": "coarse", "settings": {"numerics.timestep_fraction": 0.2}}]}
+    path = tmp_path / "ladder.yaml"
+    path.write_text(yaml.safe_dump(sweep))
+    return path

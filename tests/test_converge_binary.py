@@ -8,23 +8,14 @@ import sys
 
 import pandas as pd
 import pytest
-import yaml
 
-from .conftest import ROOT, SWEEPS
+from .conftest import ROOT, smoke_ladder_file
 
 pytestmark = pytest.mark.liggghts
 
 
 def test_a_two_rung_ladder_runs_pairs_and_draws(tmp_path):
-    sweep = yaml.safe_load((SWEEPS / "smoke.yaml").read_text())
-    sweep["name"] = "smoke_ladder"
-    sweep["impact"].update(incident_velocity_m_s=[2.0], repeats=3)
-    sweep["liquid"] = {"moisture": [0]}
-    sweep["convergence"] = {"faithful": "fine", "rungs": [
-        {"name": "fine", "settings": {"numerics.timestep_fraction": 0.1}},
-        {"name": "coarse", "settings": {"numerics.timestep_fraction": 0.2}}]}
-    path = tmp_path / "ladder.yaml"
-    path.write_text(yaml.safe_dump(sweep))
+    path = smoke_ladder_file(tmp_path)
     ws = tmp_path / "ws"
     run = subprocess.run([sys.executable, "-m", "campaign.cli", "converge", str(path), "--workspace", str(ws),
                           "-j", "2"], cwd=ROOT, capture_output=True, text=True, timeout=600)

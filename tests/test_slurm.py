@@ -14,16 +14,17 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pandas as pd
 import pytest
 
 from campaign.cli import main
 from campaign.errors import WorkspaceBusy
 from campaign.executors.slurm import ARRAYS, SlurmExecutor, SlurmOptions, run_one
 from campaign.plan import make_plan
-from campaign.spec import load_sweep
+from campaign.spec import load_sweep, read_yaml
 from campaign.workspace import Workspace
 
-from .conftest import ROOT, SWEEPS
+from .conftest import ROOT, SWEEPS, smoke_ladder_file
 
 SMOKE = SWEEPS / "smoke.yaml"
 GOLDEN = ROOT / "tests" / "fixtures" / "slurm"
@@ -276,3 +277,47 @@ def test_run_one_settles_the_dry_bed_then_an_impact_on_it(tmp_path, plan):
     # and the next slurm run leaves both out
     assert slurm_run(ws) == 0
     assert not (ws / "slurm" / "beds_dry.ids").exists() and run.id not in ids(ws, "impacts")
+
+
+# ---------------------------------------------------------------------- extends: and convergence studies
+
+def test_a_sweep_that_extends_another_is_snapshotted_whole(tmp_path, capsys):
+    child = tmp_path / "child.yaml"
+    child.write_text(f"extends: {SMOKE}\nname: smoke_child\nimpact:\n  repeats: 1\n")
+    ws = tmp_path / "ws"
+    assert main(["run", str(child), "--workspace", str(ws), "--executor", "slurm"]) == 0, capsys.readouterr().err
+    snapshot = ws / "slurm" / "sweep.yaml"
+    assert "extends" not in read_yaml(snapshot.read_text())  # its folder does not hold the base file
+    theirs, ours = make_plan(load_sweep(snapshot)), make_plan(load_sweep(child))
+    assert [r.id for r in theirs.impacts] == [r.id for r in ours.impacts] and ids(ws, "impacts")
+    plain = tmp_path / "plain"  # a sweep without extends: is copied as written, comments and all
+    assert slurm_run(plain) == 0
+    assert (plain / "slurm" / "sweep.yaml").read_text() == SMOKE.read_text()
+
+
+@pytest.mark.liggghts
+def test_a_convergence_study_runs_as_slurm_arrays_and_tables_as_a_local_one(tmp_path, capsys):
+    from campaign.converge import make_study
+
+    ladder = smoke_ladder_file(tmp_path)
+    ws = tmp_path / "ws"
+    assert main(["converge", str(ladder), "--workspace", str(ws), "--executor", "slurm"]) == 0
+    out = capsys.readouterr().out
+    assert f"campaign converge --no-run {ladder} --workspace {ws}" in out  # the next step, not `report`
+    merged = make_study(load_sweep(ladder)).merged_plan()
+    assert len(merged.impacts) == 6 and sorted(ids(ws, "impacts")) == sorted(r.id for r in merged.impacts)
+    assert "campaign converge --no-run" in (ws / "slurm" / "submit.sh").read_text()
+    submit = (ws / "slurm" / "submit.sh").read_text()
+    for name in re.findall(r"^(\w+)=\$\(sbatch", submit, re.M):  # what SLURM does, array after array
+        for index in range(len(ids(ws, name))):
+            task = array_task(ws / "slurm" / f"{name}.sh", index)
+            assert task.returncode == 0, task.stdout + task.stderr
+    again = campaign("converge", str(ladder), "--workspace", str(ws), "--no-run")
+    assert again.returncode == 0, again.stderr
+    local = tmp_path / "local"
+    here = campaign("converge", str(ladder), "--workspace", str(local), "-j", "2")
+    assert here.returncode == 0, here.stderr
+    same = ["rung", "observable", "group", "n_pairs", "diff_mean", "reference_mean"]
+    cluster = pd.read_csv(ws / "tables" / "convergence.csv")[same]
+    pd.testing.assert_frame_equal(cluster, pd.read_csv(local / "tables" / "convergence.csv")[same])
+    assert (cluster.query("rung == 'coarse' and observable == 'e_r' and group == 'all'").n_pairs == 3).all()

@@ -20,7 +20,7 @@ import yaml
 
 from campaign.spec import read_yaml
 
-from .conftest import IN_CI, ROOT, SWEEPS, slurm_state, slurm_up
+from .conftest import IN_CI, ROOT, SWEEPS, slurm_state, slurm_up, smoke_ladder_file
 
 pytestmark = [pytest.mark.liggghts, pytest.mark.slurm]
 
@@ -148,3 +148,16 @@ def test_cancelled_and_over_time_tasks_are_failed_and_only_they_are_resubmitted(
     assert again.returncode == 0, again.stderr
     assert sorted((ws / "slurm" / "impacts.ids").read_text().split()) == sorted(states)
     assert not (ws / "slurm" / "beds_dry.ids").exists()  # the bed finished: not resubmitted
+
+
+def test_a_convergence_study_runs_on_the_cluster(tmp_path):
+    ladder = smoke_ladder_file(tmp_path)
+    ws = tmp_path / "ws"
+    result = campaign("converge", str(ladder), "--workspace", str(ws), "--executor", "slurm", "--submit", "--wait")
+    assert result.returncode == 0, result.stderr
+    assert "submitted impacts: job" in result.stdout and "| coarse |" in result.stdout  # tables after the jobs
+    table = pd.read_csv(ws / "tables" / "convergence.csv")
+    row = table.query("rung == 'coarse' and observable == 'e_r' and group == 'all'").iloc[0]
+    assert row.reference == "fine" and row.n_pairs == 3 and row.cpu_s_per_impact > 0
+    runs = pd.read_csv(ws / "tables" / "convergence_runs.csv")
+    assert sorted(runs.rung) == ["coarse"] * 3 + ["fine"] * 3

@@ -3,7 +3,9 @@
 `campaign run SWEEP --executor slurm` writes into <workspace>/slurm/:
 
     sweep.yaml                   the sweep file as submitted (the tasks read this copy, so editing the
-                                 original while jobs are queued cannot change what they run)
+                                 original while jobs are queued cannot change what they run; an
+                                 `extends:` chain is resolved into it, the copy being away from the
+                                 files it names)
     beds_dry.sh  beds_dry.ids    one array task per unfinished dry bed
     beds_wet.sh  beds_wet.ids    one per unfinished wet bed; waits for the dry array if a parent is in it
     impacts.sh   impacts.ids     one per unfinished impact; waits for the bed arrays its beds are in
@@ -18,7 +20,9 @@ tool made (shell-quoted) go into the scripts.
 
 A run is done exactly when its status.json says so, on the cluster as locally: a second
 `campaign run --executor slurm` writes arrays for what did not finish, and `campaign report` builds
-the tables from whatever finished.
+the tables from whatever finished. `campaign converge SWEEP --executor slurm` writes the same arrays for
+a convergence study's unfinished runs (run-one finds every rung's runs: converge.runnable_plan), and
+`campaign converge SWEEP --no-run` builds its tables.
 """
 
 from __future__ import annotations
@@ -40,10 +44,11 @@ from pathlib import Path
 from typing import TextIO
 
 import jinja2
+import yaml
 
 from ..binary import liggghts_path
 from ..errors import EXIT_ENVIRONMENT, EXIT_OK, EXIT_RUN_FAILED, EnvironmentProblem, UsageError, WorkspaceBusy
-from ..plan import Plan, make_plan
+from ..plan import Plan
 from ..runs import BedRun, Run, fail_preparation, fail_unrun, is_done
 from ..workspace import DONE, FAILED, Workspace, atomic_write_json, atomic_write_text
 from .base import CampaignOutcome, hms, unfinished
@@ -229,8 +234,10 @@ def _templates() -> jinja2.Environment:
 
 
 def write_scripts(plan: Plan, ws: Workspace, sweep_text: str, options: SlurmOptions,
-                  python: str = sys.executable, query_cluster: bool = False) -> SlurmFiles:
+                  python: str = sys.executable, query_cluster: bool = False,
+                  tables_command: str = "report") -> SlurmFiles:
     """Write <workspace>/slurm/ for the unfinished runs of `plan`; `ws.root` must be absolute.
+    `tables_command` is the campaign command submit.sh names for the tables (shell-quoted words).
 
     Scripts and ids files of arrays that are not needed this time are removed, so submit.sh and the
     folder only ever describe the current set.
@@ -250,7 +257,7 @@ def write_scripts(plan: Plan, ws: Workspace, sweep_text: str, options: SlurmOpti
     if not files.jobs:
         return files
     common = {"sweep_name": plan.sweep.name, "python": python, "sweep": files.sweep, "workspace": root,
-              "options": options}
+              "options": options, "tables_command": tables_command}
     for job in files.jobs:
         atomic_write_text(files.ids(job.name), "".join(f"{i}\n" for i in job.ids))
         text = env.get_template("array.sh.j2").render(
@@ -406,6 +413,9 @@ class SlurmExecutor:
     options: SlurmOptions = field(default_factory=SlurmOptions)
     submit: bool = False
     wait: bool = False
+    tables_command: str = "report"
+    """The campaign command that builds the tables once the jobs are done: `report` after `run`,
+    `converge --no-run` after `converge` (printed as the next step)."""
     python: str = sys.executable
     out: TextIO | None = None
     err: TextIO | None = None
@@ -426,10 +436,10 @@ class SlurmExecutor:
                 raise WorkspaceBusy(f"{root}: another campaign process (a local `campaign run`, or array tasks "
                                     "of an earlier submission) is using this workspace")
             atomic_write_json(root / "sweep.json", plan.sweep.model_dump())
-            files = write_scripts(plan, ws, Path(self.sweep_file).read_text(), self.options, self.python,
-                                  query_cluster=self.submit)
+            files = write_scripts(plan, ws, snapshot_text(Path(self.sweep_file)), self.options, self.python,
+                                  query_cluster=self.submit, tables_command=self.tables_command)
         _check_snapshot(plan, files)
-        _describe(plan, files, self.sweep_file, root, out, err)
+        _describe(plan, files, self.sweep_file, root, out, err, self.tables_command)
         if not files.jobs:
             return outcome_of(plan, ws)
         if not self.submit:
@@ -486,8 +496,9 @@ def follow(job_ids: list[str], plan: Plan, ws: Workspace, poll_s: float, err: Te
         time.sleep(poll_s)
 
 
-def _describe(plan: Plan, files: SlurmFiles, sweep_file: Path, root: Path, out: TextIO, err: TextIO) -> None:
-    report = f"campaign report {shlex.quote(str(sweep_file))} --workspace {shlex.quote(str(root))}"
+def _describe(plan: Plan, files: SlurmFiles, sweep_file: Path, root: Path, out: TextIO, err: TextIO,
+              tables_command: str = "report") -> None:
+    report = f"campaign {tables_command} {shlex.quote(str(sweep_file))} --workspace {shlex.quote(str(root))}"
     total = len(plan.beds) + len(plan.impacts)
     if not files.jobs:
         print(f"nothing to submit: all {total} runs of '{plan.sweep.name}' are done in {root}", file=out)
@@ -519,11 +530,29 @@ def _submit(files: SlurmFiles, out: TextIO, err: TextIO) -> list[str]:
     return re.findall(r"^submitted \S+: job (\d+)", result.stdout, re.M)
 
 
+def snapshot_text(sweep_file: Path) -> str:
+    """The sweep file as the array tasks read it from <workspace>/slurm/sweep.yaml: the file itself, or,
+    when it `extends:` another, the whole chain resolved into one document (the copy's folder does not
+    hold the files the chain names, so a copy of the text alone cannot be read there)."""
+    from ..sweepfile import read_sweep_file, read_yaml
+
+    text = sweep_file.read_text()
+    own = read_yaml(text)
+    if not (isinstance(own, dict) and "extends" in own):
+        return text
+    return (f"# {sweep_file} with its extends: chain resolved (written by campaign for the array tasks)\n"
+            + yaml.safe_dump(read_sweep_file(sweep_file), sort_keys=False, allow_unicode=True))
+
+
 def _check_snapshot(plan: Plan, files: SlurmFiles) -> None:
-    """The tasks read slurm/sweep.yaml: it must mean exactly the runs that were written."""
+    """The tasks read slurm/sweep.yaml: every run written must be one that run-one finds there, the same
+    id (the same settings, bed and impact point)."""
+    from ..converge import runnable_plan
     from ..spec import load_sweep
 
-    again = make_plan(load_sweep(files.sweep))
-    if [b.id for b in again.beds] != [b.id for b in plan.beds] or \
-            [r.id for r in again.impacts] != [r.id for r in plan.impacts]:
-        raise RuntimeError(f"{files.sweep}: the copied sweep plans other runs than the original")
+    again = runnable_plan(load_sweep(files.sweep))
+    beds, impacts = {b.id for b in again.beds}, {r.id for r in again.impacts}
+    lost = [b.id for b in plan.beds if b.id not in beds] + [r.id for r in plan.impacts if r.id not in impacts]
+    if lost:
+        raise RuntimeError(f"{files.sweep}: the copied sweep does not plan {len(lost)} of the runs written "
+                           f"(first: {lost[0]})")
