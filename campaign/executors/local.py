@@ -30,14 +30,20 @@ WORKSPACE_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS}
 
 @dataclass
 class _Schedule:
-    """Which runs wait for which bed, and which can start now."""
+    """Which runs wait for which bed, and which can start now: beds first, then in the plan's order.
+
+    The plan's order holds also for runs released late by their bed: a convergence study orders its
+    impacts by repeat so that a study stopped early holds whole pairs on the first impact points, and an
+    impact on a bed finished late (a wet faithful bed) must not wait behind every later repeat of the
+    beds finished first."""
 
     waiting: dict[str, list[Run]] = field(default_factory=dict)
     ready: list[Run] = field(default_factory=list)
+    position: dict[str, int] = field(default_factory=dict)
 
     @classmethod
     def of(cls, runs: list[Run]) -> _Schedule:
-        schedule = cls()
+        schedule = cls(position={r.id: i for i, r in enumerate(runs)})
         pending_beds = {r.id for r in runs if r.kind == "bed"}
         for run in runs:
             need = run.needs
@@ -48,7 +54,7 @@ class _Schedule:
         return schedule
 
     def next_ready(self) -> Run:
-        self.ready.sort(key=lambda r: r.kind != "bed")  # beds first: impacts wait on them
+        self.ready.sort(key=lambda r: (r.kind != "bed", self.position[r.id]))  # beds first: impacts wait on them
         return self.ready.pop(0)
 
 
