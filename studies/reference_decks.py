@@ -33,7 +33,12 @@ def reference_decks() -> dict[str, str]:
 
 
 def main(argv: list[str]) -> int:
-    out = Path(argv[0]) if argv else Path("liggghts_inputs")
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m studies.reference_decks", description=__doc__.splitlines()[0])
+    parser.add_argument("out", nargs="?", type=Path, default=Path("liggghts_inputs"),
+                        help="folder for in.bed, in.impact and in.impact_w0.03 (default: liggghts_inputs)")
+    out = parser.parse_args(argv).out
     out.mkdir(parents=True, exist_ok=True)
     for name, text in reference_decks().items():
         (out / name).write_text(text)
