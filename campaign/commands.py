@@ -70,7 +70,7 @@ def executor_for(args: argparse.Namespace, tables_command: str = "report") -> Ex
     given += ["--wait"] if args.wait else []
     if args.executor != "slurm":
         if given:
-            raise UsageError(f"{', '.join(given)} need --executor slurm")
+            raise UsageError(f"{', '.join(given)} {'need' if len(given) > 1 else 'needs'} --executor slurm")
         return LocalExecutor(jobs=args.jobs)
     from .executors.slurm import SlurmExecutor, SlurmOptions
 
@@ -192,6 +192,8 @@ def cmd_converge(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     from .archive import read_imports, without_imported
     from .converge import make_study, split_rung_patterns, write_convergence
 
+    again = "converge --no-run" + "".join(f" --import {shlex.quote(str(f))}" for f in args.imports or [])
+    executor = executor_for(args, tables_command=again)  # the command line first: nothing is read yet
     if plan.sweep.convergence is None:
         raise UsageError(f"{args.sweep} has no convergence: block (a faithful rung and the rungs to compare)")
     study = make_study(plan.sweep)
@@ -209,8 +211,6 @@ def cmd_converge(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     if args.imports:
         _say_imported(imported, {r.id for r in merged.impacts}, args.imports)
     ws = Workspace(root)
-    again = "converge --no-run" + "".join(f" --import {shlex.quote(str(f))}" for f in args.imports or [])
-    executor = executor_for(args, tables_command=again)
     outcome = CampaignOutcome()
     todo = without_imported(selected.merged_plan(), set(imported.run_id))
     if not args.no_run:

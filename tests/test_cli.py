@@ -50,7 +50,7 @@ def test_wait_needs_submit_and_slurm_flags_need_slurm(tmp_path):
                       "--wait")
     assert result.returncode == 2 and "--wait follows submitted jobs: it needs --submit" in result.stderr
     result = campaign("run", str(SWEEPS / "smoke.yaml"), "--workspace", str(tmp_path / "ws"), "--slurm-throttle", "4")
-    assert result.returncode == 2 and "--slurm-throttle need --executor slurm" in result.stderr
+    assert result.returncode == 2 and "--slurm-throttle needs --executor slurm" in result.stderr
 
 
 def test_report_on_a_missing_workspace_is_refused_and_creates_nothing(tmp_path):

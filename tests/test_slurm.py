@@ -177,7 +177,7 @@ def test_bad_slurm_options_are_refused(tmp_path, capsys, args, message):
 
 def test_slurm_options_need_the_slurm_executor(tmp_path, capsys):
     assert main(["run", str(SMOKE), "--workspace", str(tmp_path / "ws"), "--slurm-time", "01:00:00"]) == 2
-    assert "need --executor slurm" in capsys.readouterr().err
+    assert "--slurm-time needs --executor slurm" in capsys.readouterr().err
 
 
 def test_options_are_validated_in_the_library():
@@ -321,3 +321,10 @@ def test_a_convergence_study_runs_as_slurm_arrays_and_tables_as_a_local_one(tmp_
     cluster = pd.read_csv(ws / "tables" / "convergence.csv")[same]
     pd.testing.assert_frame_equal(cluster, pd.read_csv(local / "tables" / "convergence.csv")[same])
     assert (cluster.query("rung == 'coarse' and observable == 'e_r' and group == 'all'").n_pairs == 3).all()
+
+
+def test_slurm_options_of_a_study_need_the_slurm_executor_too(tmp_path, capsys):
+    ws = tmp_path / "ws"
+    code = main(["converge", str(smoke_ladder_file(tmp_path)), "--workspace", str(ws), "--slurm-cpus", "2", "--submit"])
+    assert code == 2 and "--slurm-cpus, --submit need --executor slurm" in capsys.readouterr().err
+    assert not ws.exists()  # refused before anything ran
