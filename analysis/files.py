@@ -76,7 +76,7 @@ FAILURE_REASONS = {
     "energy_growth": "the grains gained kinetic energy beyond what the launch put in",
     "analysis_failed": "the splash analysis could not read the run's dumps",
     "dependency_failed": "the bed this run needs failed",
-    "terminated": "stopped by a signal (SLURM time limit, scancel, preemption)",
+    "terminated": "stopped by a signal (the campaign interrupted, a SLURM time limit, scancel, preemption)",
     "preparation_failed": "the tool could not prepare the run (a file could not be written)",
 }
 """Why a run failed: a fixed set, so `campaign status` can group failures."""

@@ -301,8 +301,12 @@ def status_frame(plan: Plan, ws: Workspace) -> pd.DataFrame:
 
 def cmd_status(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     ws = Workspace(root)
+    if plan.sweep.convergence is not None:  # a study's runs are its rungs', not the sweep's own settings'
+        from .converge import make_study
+
+        plan = make_study(plan.sweep).merged_plan()
     frame = status_frame(plan, ws)
-    print(f"workspace {root}")
+    print(f"workspace {root}" + (" (every rung of the convergence study)" if plan.sweep.convergence else ""))
     print(frame.groupby(["kind", "state"]).size().unstack(fill_value=0).to_string())
     failed = frame[frame.state.isin([FAILED, DAMAGED])]
     for reason, group in failed.groupby("reason"):

@@ -42,6 +42,13 @@ class ProcessResult:
     error: str | None
     cpu_time_s: float | None = None
     peak_memory_mb: float | None = None
+    interrupted: bool = False
+    """The campaign killed it because the campaign itself was stopped (kill_running), not LIGGGHTS."""
+
+    @property
+    def failure_reason(self) -> str:
+        """analysis.files.FAILURE_REASONS key of a process that did not end well."""
+        return "terminated" if self.interrupted else "liggghts_error"
 
 
 def first_error_line(*paths: Path) -> str | None:
@@ -96,11 +103,15 @@ def run_liggghts(run_dir: Path, deck: str, log: str = "log.liggghts") -> Process
             with _LIVE_LOCK:
                 _LIVE.discard(proc)
     wall = time.monotonic() - start
+    interrupted = _STOPPING.is_set() and proc.returncode == -signal.SIGKILL
     error = first_error_line(run_dir / "stdout.txt", run_dir / log)
-    if proc.returncode != 0 and error is None:
+    if interrupted:
+        error = ("stopped when the campaign was interrupted (Ctrl-C, SIGTERM or SIGHUP); the next "
+                 "`campaign run` runs it again")
+    elif proc.returncode != 0 and error is None:
         error = f"liggghts exited with code {proc.returncode} and printed no ERROR line"
     cpu = None if usage is None else usage.ru_utime + usage.ru_stime
-    return ProcessResult(proc.returncode, wall, error, cpu, peak_mb)
+    return ProcessResult(proc.returncode, wall, error, cpu, peak_mb, interrupted)
 
 
 def _peak_memory_mb(pid: int) -> float | None:

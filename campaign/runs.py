@@ -109,7 +109,7 @@ class BedRun:
             "capillary": ctx["capillary"], "settle": ctx["settle"], **provenance()})
         result, status = launch(ws, run_dir, self.deck, attempt)
         if result.returncode != 0 or result.error is not None:
-            status.update(state=FAILED, reason="liggghts_error", error=result.error)
+            status.update(state=FAILED, reason=result.failure_reason, error=result.error)
         elif (missing := self._outputs_problem(run_dir)) is not None:
             status.update(state=FAILED, reason="missing_output", error=missing)
         else:
@@ -204,7 +204,7 @@ class ImpactRun:
             "n_bed_grains": ctx["n_grains"], **provenance()})
         result, status = launch(ws, run_dir, self.deck, attempt)
         if result.returncode != 0 or result.error is not None:
-            status.update(state=FAILED, reason="liggghts_error", error=result.error)
+            status.update(state=FAILED, reason=result.failure_reason, error=result.error)
         elif (problem := self._problem(run_dir, ctx, status.get("cost") or {},
                                        frames := read_full_dump(run_dir / DUMP_FULL))) is not None:
             status.update(state=FAILED, reason=problem[0], error=problem[1])

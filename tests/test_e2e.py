@@ -208,6 +208,8 @@ def test_ctrl_c_stops_the_campaign_and_its_liggghts(tmp_path):
     assert "interrupted" in err
     assert liggghts_gone(ws)
     assert impacts_done(ws) < 6  # the campaign stopped: the killed runs are not claimed as done
+    killed = [s for s in statuses(ws, "impacts").values() if s["state"] == "failed"]
+    assert killed and all(s["reason"] == "terminated" and "interrupted" in s["error"] for s in killed)
     resumed = campaign("run", str(sweep), "--workspace", str(ws), "-j", "2")
     assert resumed.returncode == 0, resumed.stderr
     assert len(pd.read_csv(ws / "tables" / "runs.csv")) == 6

@@ -312,6 +312,9 @@ def test_a_convergence_study_runs_as_slurm_arrays_and_tables_as_a_local_one(tmp_
         for index in range(len(ids(ws, name))):
             task = array_task(ws / "slurm" / f"{name}.sh", index)
             assert task.returncode == 0, task.stdout + task.stderr
+    status = campaign("status", str(ladder), "--workspace", str(ws))  # the study's runs, every rung's
+    assert status.returncode == 0 and "every rung" in status.stdout
+    assert re.search(r"^impact\s+6$", status.stdout, re.M) and re.search(r"^bed\s+\d+$", status.stdout, re.M)
     again = campaign("converge", str(ladder), "--workspace", str(ws), "--no-run")
     assert again.returncode == 0, again.stderr
     local = tmp_path / "local"
