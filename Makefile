@@ -6,7 +6,7 @@ SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 JOBS    ?= $(shell nproc)
 NICE    ?= nice -n 19
 
-.PHONY: setup liggghts demo test test-fast coverage mutation inputs sweep bench validate reproduction clean slurm-up slurm-down converge faithful
+.PHONY: setup liggghts demo test test-fast coverage mutation inputs sweep bench validate reproduction clean slurm-up slurm-down converge faithful faithful-tables
 
 setup: liggghts $(VENV)/.installed
 
@@ -77,13 +77,22 @@ converge: setup
 
 # the faithful rung against the defaults, resumed across sessions and machines: the finished impacts of
 # earlier ones are imported from FAITHFUL_RUNS (not run again), and every finished one is written back
-# there, to be committed (campaign/archive.py)
+# there, to be committed (campaign/archive.py), with the README's figures of the study. After a Ctrl-C
+# (which ends the study before its tables), `make faithful-tables` builds and copies them.
 FAITHFUL_RUNS := docs/results/convergence_faithful_runs.csv
+FAITHFUL_WS := runs/convergence_faithful
+FAITHFUL_STUDY = $(BIN)/campaign converge sweeps/convergence_faithful.yaml --rungs 'faithful,dun2022' \
+	  $(if $(wildcard $(FAITHFUL_RUNS)),--import $(FAITHFUL_RUNS))
+FAITHFUL_COPY = mkdir -p $(dir $(FAITHFUL_RUNS)) docs/figures && \
+	  cp $(FAITHFUL_WS)/tables/convergence_runs.csv $(FAITHFUL_RUNS) && \
+	  for f in $(FAITHFUL_WS)/figures/convergence*.png; do \
+	    cp "$$f" docs/figures/$$(basename "$$f" | sed 's/^convergence/convergence_faithful_dun2022/'); done
 faithful: setup
-	$(BIN)/campaign converge sweeps/convergence_faithful.yaml --rungs 'faithful,dun2022' -j $(JOBS) \
-	  $(if $(wildcard $(FAITHFUL_RUNS)),--import $(FAITHFUL_RUNS)); status=$$?; \
-	  mkdir -p $(dir $(FAITHFUL_RUNS)); cp runs/convergence_faithful/tables/convergence_runs.csv $(FAITHFUL_RUNS); \
-	  exit $$status
+	$(FAITHFUL_STUDY) -j $(JOBS); status=$$?; $(FAITHFUL_COPY); exit $$status
+
+faithful-tables: setup
+	$(FAITHFUL_STUDY) --no-run
+	$(FAITHFUL_COPY)
 
 slurm-up:
 	bash scripts/slurm-cluster.sh up
