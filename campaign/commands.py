@@ -300,11 +300,10 @@ def status_frame(plan: Plan, ws: Workspace) -> pd.DataFrame:
 
 
 def cmd_status(plan: Plan, root: Path, args: argparse.Namespace) -> int:
-    ws = Workspace(root)
-    if plan.sweep.convergence is not None:  # a study's runs are its rungs', not the sweep's own settings'
-        from .converge import make_study
+    from .converge import workspace_plan
 
-        plan = make_study(plan.sweep).merged_plan()
+    ws = Workspace(root)
+    plan = workspace_plan(plan.sweep)  # a study's runs are its rungs', not the sweep's own settings'
     frame = status_frame(plan, ws)
     print(f"workspace {root}" + (" (every rung of the convergence study)" if plan.sweep.convergence else ""))
     print(frame.groupby(["kind", "state"]).size().unstack(fill_value=0).to_string())
@@ -352,6 +351,9 @@ def reanalyse(plan: Plan, ws: Workspace, only_changed: bool = False) -> list[str
 
 
 def cmd_report(plan: Plan, root: Path, args: argparse.Namespace) -> int:
+    from .converge import workspace_plan
+
+    plan = workspace_plan(plan.sweep)  # a study: every rung's impacts, as `campaign converge` tables them
     if args.case is not None and not any(args.case in (r.id, r.case_id) for r in plan.impacts):
         raise UsageError(f"--case {args.case}: no impact or case of this name in the sweep (`campaign plan "
                          f"{args.sweep}` lists run_id and case_id)")
@@ -376,15 +378,17 @@ def _report(plan: Plan, ws: Workspace, args: argparse.Namespace) -> int:
     print(summary_text(tables["summary"]))
     print(f"\ntables:  {ws.tables_dir}/ from {n_done} finished impacts"
           + (f"; {missing} of {len(plan.impacts)} not finished yet" if missing else ""))
-    claims = claims_table(tables["runs"])
+    paper = _paper_tables(plan, tables)
+    tested = paper["runs"]
+    claims = claims_table(tested)
     write_frame(claims, ws.tables_dir, "claims")
     print("\nthe paper's statements (tables/claims.csv):")
     print(claims_text(claims))
-    experiments = experiments_table(tables["runs"])
+    experiments = experiments_table(tested)
     write_frame(experiments, ws.tables_dir, "experiments")
     print("\nagainst experiments (tables/experiments.csv):")
     print(experiments_text(experiments))
-    functions = write_splash_functions(tables["runs"], tables["ejecta"], ws.tables_dir)
+    functions = write_splash_functions(tested, paper["ejecta"], ws.tables_dir)
     if len(functions):
         print("\nsplash functions (tables/splash_functions.csv, .json):")
         print(splash_functions_text(functions))
@@ -397,6 +401,22 @@ def _report(plan: Plan, ws: Workspace, args: argparse.Namespace) -> int:
               "the next `campaign run` runs them again", file=sys.stderr)
         return EXIT_RUN_FAILED
     return EXIT_OK
+
+
+def _paper_tables(plan: Plan, tables: dict[str, pd.DataFrame]) -> dict[str, pd.DataFrame]:
+    """The tables the paper's statements, the experiments and the splash functions are made from: all
+    of them, or a study's faithful rung alone (its other rungs repeat the same impacts under other
+    numerics, which the claims would count as more repeats)."""
+    from .converge import reference_impacts
+
+    faithful = reference_impacts(plan.sweep)
+    if faithful is None:
+        return tables
+    print(f"\na convergence study: the paper's statements, the experiments and the splash functions are "
+          f"tested on its faithful rung '{plan.sweep.convergence.faithful}' alone; the tables and figures "
+          "hold every rung", file=sys.stderr)
+    return {name: frame[frame.run_id.isin(faithful)] if "run_id" in frame else frame
+            for name, frame in tables.items()}
 
 
 def _figures_and_page(ws: Workspace, tables: dict[str, pd.DataFrame], args: argparse.Namespace) -> None:

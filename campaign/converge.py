@@ -126,6 +126,24 @@ def runnable_plan(sweep: Sweep) -> Plan:
     return Plan(sweep=sweep, beds=list(beds.values()), impacts=list(impacts.values()), axes=own.axes)
 
 
+def workspace_plan(sweep: Sweep) -> Plan:
+    """The runs a workspace of this sweep is tabled and reported on: a convergence study's every rung
+    (what `campaign converge` tables), else the sweep's own plan. `campaign report` and `campaign status`
+    of a study otherwise saw only the sweep's own settings, and the report rewrote the study's runs
+    table without the other rungs."""
+    return make_study(sweep).merged_plan() if sweep.convergence is not None else make_plan(sweep)
+
+
+def reference_impacts(sweep: Sweep) -> set[str] | None:
+    """The run ids of a study's faithful rung; None for a sweep without a convergence block. The paper's
+    statements are tested on them alone: another rung's impacts are the same impacts again, under other
+    numerics, not more repeats."""
+    if sweep.convergence is None:
+        return None
+    study = make_study(sweep)
+    return {r.id for rung in study.rungs if rung.name == study.faithful for r in rung.plan.impacts}
+
+
 def split_rung_patterns(text: str) -> list[str]:
     """`--rungs` split at its commas, but not at those inside a rung's brackets
     ('overlap05,fast[max_overlap_fraction=0.1,timestep_fraction=0.2]' is two names)."""

@@ -52,3 +52,10 @@ def test_a_two_rung_ladder_runs_pairs_and_draws(tmp_path):
     table_moved = pd.read_csv(other / "tables" / "convergence.csv")
     same = ["rung", "observable", "group", "n_pairs", "diff_mean", "diff_half_width", "reference_mean"]
     pd.testing.assert_frame_equal(table_moved[same], table[same])
+    # `campaign report` of the study keeps every rung in its tables and tests the paper on the faithful one
+    report = subprocess.run([sys.executable, "-m", "campaign.cli", "report", str(path), "--workspace", str(ws),
+                             "--tables-only"], cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert report.returncode == 0, report.stderr
+    assert len(pd.read_csv(ws / "tables" / "runs.csv")) == 6 and "faithful rung 'fine' alone" in report.stderr
+    claims = pd.read_csv(ws / "tables" / "claims.csv")
+    assert claims.n.max() == 3  # the 3 fine impacts, not the 6 of both rungs
