@@ -303,7 +303,7 @@ def cmd_status(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     from .converge import workspace_plan
 
     ws = Workspace(root)
-    plan = workspace_plan(plan.sweep)  # a study's runs are its rungs', not the sweep's own settings'
+    plan = workspace_plan(plan)  # a study's runs are its rungs', not the sweep's own settings'
     frame = status_frame(plan, ws)
     print(f"workspace {root}" + (" (every rung of the convergence study)" if plan.sweep.convergence else ""))
     print(frame.groupby(["kind", "state"]).size().unstack(fill_value=0).to_string())
@@ -353,7 +353,7 @@ def reanalyse(plan: Plan, ws: Workspace, only_changed: bool = False) -> list[str
 def cmd_report(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     from .converge import workspace_plan
 
-    plan = workspace_plan(plan.sweep)  # a study: every rung's impacts, as `campaign converge` tables them
+    plan = workspace_plan(plan)  # a study: every rung's impacts, as `campaign converge` tables them
     if args.case is not None and not any(args.case in (r.id, r.case_id) for r in plan.impacts):
         raise UsageError(f"--case {args.case}: no impact or case of this name in the sweep (`campaign plan "
                          f"{args.sweep}` lists run_id and case_id)")

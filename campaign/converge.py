@@ -126,12 +126,12 @@ def runnable_plan(sweep: Sweep) -> Plan:
     return Plan(sweep=sweep, beds=list(beds.values()), impacts=list(impacts.values()), axes=own.axes)
 
 
-def workspace_plan(sweep: Sweep) -> Plan:
+def workspace_plan(plan: Plan) -> Plan:
     """The runs a workspace of this sweep is tabled and reported on: a convergence study's every rung
     (what `campaign converge` tables), else the sweep's own plan. `campaign report` and `campaign status`
     of a study otherwise saw only the sweep's own settings, and the report rewrote the study's runs
     table without the other rungs."""
-    return make_study(sweep).merged_plan() if sweep.convergence is not None else make_plan(sweep)
+    return make_study(plan.sweep).merged_plan() if plan.sweep.convergence is not None else plan
 
 
 def reference_impacts(sweep: Sweep) -> set[str] | None:
