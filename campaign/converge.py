@@ -113,25 +113,24 @@ def make_study(sweep: Sweep) -> Study:
     return study
 
 
-def runnable_plan(sweep: Sweep) -> Plan:
-    """Every run a job script of this sweep may ask `campaign run-one` for: the sweep's own plan and,
-    with a convergence block, every rung's beds and impacts (the arrays `campaign converge --executor
-    slurm` writes hold rung runs, which the sweep's own plan does not)."""
-    own = make_plan(sweep)
-    if sweep.convergence is None:
-        return own
-    study = make_study(sweep).merged_plan()
-    beds = {b.id: b for b in [*own.beds, *study.beds]}
-    impacts = {r.id: r for r in [*own.impacts, *study.impacts]}
-    return Plan(sweep=sweep, beds=list(beds.values()), impacts=list(impacts.values()), axes=own.axes)
-
-
 def workspace_plan(plan: Plan) -> Plan:
     """The runs a workspace of this sweep is tabled and reported on: a convergence study's every rung
     (what `campaign converge` tables), else the sweep's own plan. `campaign report` and `campaign status`
     of a study otherwise saw only the sweep's own settings, and the report rewrote the study's runs
     table without the other rungs."""
     return make_study(plan.sweep).merged_plan() if plan.sweep.convergence is not None else plan
+
+
+def runnable_plan(sweep: Sweep) -> Plan:
+    """Every run a job script of this sweep may ask `campaign run-one` for: the sweep's own plan (the
+    arrays of `campaign run`) and a study's every rung (those of `campaign converge --executor slurm`)."""
+    own = make_plan(sweep)
+    study = workspace_plan(own)
+    if study is own:
+        return own
+    beds = {b.id: b for b in [*own.beds, *study.beds]}
+    impacts = {r.id: r for r in [*own.impacts, *study.impacts]}
+    return Plan(sweep=sweep, beds=list(beds.values()), impacts=list(impacts.values()), axes=own.axes)
 
 
 def reference_impacts(sweep: Sweep) -> set[str] | None:
