@@ -47,15 +47,14 @@ tolerance that no study here could settle the observable."""
 
 
 def paired_difference(diff: np.ndarray) -> dict[str, float]:
-    """Mean of paired differences, its 95% interval half-width (NaN below three pairs) and n."""
+    """Mean of paired differences, their spread and the mean's 95% interval half-width (both NaN below
+    three pairs), and n."""
     diff = diff[np.isfinite(diff)]
     n = int(diff.size)
     mean = float(diff.mean()) if n else math.nan
-    if n >= MIN_PAIRS_FOR_INTERVAL:
-        half = t_quantile_95(n) * float(diff.std(ddof=1)) / math.sqrt(n)
-    else:
-        half = math.nan
-    return {"n_pairs": n, "diff_mean": mean, "diff_half_width": half,
+    sd = float(diff.std(ddof=1)) if n >= MIN_PAIRS_FOR_INTERVAL else math.nan
+    half = t_quantile_95(n) * sd / math.sqrt(n) if n >= MIN_PAIRS_FOR_INTERVAL else math.nan
+    return {"n_pairs": n, "diff_mean": mean, "diff_sd": sd, "diff_half_width": half,
             "diff_ci95_low": mean - half, "diff_ci95_high": mean + half}
 
 
@@ -168,8 +167,7 @@ def convergence_table(rows: pd.DataFrame, observables: list[str] | None = None,
                 a = pd.to_numeric(sub[obs], errors="coerce").replace([np.inf, -np.inf], np.nan)
                 b = pd.to_numeric(sub[f"{obs}_ref"], errors="coerce").replace([np.inf, -np.inf], np.nan)
                 both = a.notna() & b.notna()
-                diff = (a[both] - b[both]).to_numpy(float)
-                stats = paired_difference(diff)
+                stats = paired_difference((a[both] - b[both]).to_numpy(float))
                 ref_mean = float(b[both].mean()) if both.any() else math.nan
                 rel = abs(ref_mean) if ref_mean and math.isfinite(ref_mean) else math.nan
                 answer = verdict(stats, rel)
@@ -182,9 +180,7 @@ def convergence_table(rows: pd.DataFrame, observables: list[str] | None = None,
                     "rel_diff": stats["diff_mean"] / rel, "rel_half_width": stats["diff_half_width"] / rel,
                     "zero_in_ci": bool(stats["diff_ci95_low"] <= 0 <= stats["diff_ci95_high"]),
                     "within_tolerance": answer == "within", "verdict": answer,
-                    "pairs_for_tolerance": pairs_for_half_width(
-                        float(np.std(diff, ddof=1)) if diff.size >= MIN_PAIRS_FOR_INTERVAL else math.nan,
-                        TOLERANCE * rel),
+                    "pairs_for_tolerance": pairs_for_half_width(stats["diff_sd"], TOLERANCE * rel),
                 })
     return pd.DataFrame(out)
 

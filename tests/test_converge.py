@@ -124,7 +124,7 @@ def test_paired_difference_is_a_t_interval_and_none_below_three_pairs():
     diff = np.array([1.0, 2.0, 3.0, 4.0])
     out = paired_difference(diff)
     half = t_quantile_95(4) * np.std(diff, ddof=1) / 2
-    assert out["n_pairs"] == 4 and out["diff_mean"] == 2.5
+    assert out["n_pairs"] == 4 and out["diff_mean"] == 2.5 and out["diff_sd"] == pytest.approx(np.std(diff, ddof=1))
     assert out["diff_half_width"] == pytest.approx(half) and out["diff_ci95_low"] == pytest.approx(2.5 - half)
     two = paired_difference(np.array([1.0, 2.0, np.nan]))
     assert two["n_pairs"] == 2 and math.isnan(two["diff_half_width"])
