@@ -77,14 +77,18 @@ converge: setup
 
 # the faithful rung against the defaults, resumed across sessions and machines: the finished impacts of
 # earlier ones are imported from FAITHFUL_RUNS (not run again), and every finished one is written back
-# there, to be committed (campaign/archive.py), with the README's figures of the study. After a Ctrl-C
+# there, to be committed (campaign/archive.py), with the README's figures and table of the study (the
+# table spliced between README's convergence_faithful markers, scripts/splice_block.py). After a Ctrl-C
 # (which ends the study before its tables), `make faithful-tables` builds and copies them.
 FAITHFUL_RUNS := docs/results/convergence_faithful_runs.csv
+FAITHFUL_SUMMARY := docs/results/convergence_faithful_summary.md
 FAITHFUL_WS := runs/convergence_faithful
 FAITHFUL_STUDY = $(BIN)/campaign converge sweeps/convergence_faithful.yaml --rungs 'faithful,dun2022' \
 	  $(if $(wildcard $(FAITHFUL_RUNS)),--import $(FAITHFUL_RUNS))
 FAITHFUL_COPY = mkdir -p $(dir $(FAITHFUL_RUNS)) docs/figures && \
 	  cp $(FAITHFUL_WS)/tables/convergence_runs.csv $(FAITHFUL_RUNS) && \
+	  cp $(FAITHFUL_WS)/tables/convergence_summary.md $(FAITHFUL_SUMMARY) && \
+	  $(BIN)/python scripts/splice_block.py README.md convergence_faithful $(FAITHFUL_SUMMARY) && \
 	  for f in $(FAITHFUL_WS)/figures/convergence*.png; do \
 	    cp "$$f" docs/figures/$$(basename "$$f" | sed 's/^convergence/convergence_faithful_dun2022/'); done
 faithful: setup

@@ -228,9 +228,12 @@ def study_rows(study: Study, ws: Workspace, imported: pd.DataFrame | None = None
 def write_convergence(study: Study, ws: Workspace, imported: pd.DataFrame | None = None) -> dict[str, Any]:
     """tables/convergence.{csv,parquet,md} and figures/convergence.png from the finished impacts (and
     the imported ones); with more than one moisture, each moisture's own table (in convergence.md) and
-    figure too; tables/convergence_runs.{csv,parquet}, the rows themselves, for a later --import."""
+    figure too; tables/convergence_summary.md, the short table a README shows (analysis/
+    convergence_summary.py); tables/convergence_runs.{csv,parquet}, the rows themselves, for a later
+    --import."""
     from analysis.convergence import LEGEND, convergence_table, markdown_table
     from analysis.convergence_plot import plot_convergence
+    from analysis.convergence_summary import headline_table
     from analysis.tables import write_frame
 
     members = study.membership()
@@ -253,6 +256,7 @@ def write_convergence(study: Study, ws: Workspace, imported: pd.DataFrame | None
     md += "".join(f"\n{g}:\n\n" + markdown_table(table, labels, order, group=g) for g in per_moisture)
     md += "\n" + LEGEND if not table.empty else ""
     (ws.tables_dir / "convergence.md").write_text(md)
+    (ws.tables_dir / "convergence_summary.md").write_text(headline_table(table, order))
     figure = plot_convergence(table, ws.figures_dir / "convergence.png") if not table.empty else None
     for group in per_moisture:
         plot_convergence(table, ws.figures_dir / f"convergence_{group.replace('=', '')}.png", group=group)
