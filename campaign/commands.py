@@ -229,7 +229,8 @@ def cmd_converge(plan: Plan, root: Path, args: argparse.Namespace) -> int:
         result = write_convergence(study, ws, imported)
     print(result["markdown"])
     print("beds (packing and preparation cost, paired by seed and moisture):\n" + result["beds_markdown"])
-    print(f"tables: {ws.tables_dir}/convergence.csv, .parquet, .md, convergence_beds.*, convergence_runs.*"
+    print(f"tables: {ws.tables_dir}/convergence.csv, .parquet, .md, convergence_summary.md (the short one), "
+          "convergence_beds.*, convergence_runs.*"
           + (f"; figure: {result['figure']}" if result["figure"] else ""))
     return EXIT_OK if outcome.ok else EXIT_RUN_FAILED
 
