@@ -27,9 +27,11 @@ speed, the energy ratio and the kinetic energy left at t_end, the crater, and th
 every rung integrates every grain (the whole-bed sums are not comparable under frozen grains,
 analysis/splash.py)."""
 
-NEGLIGIBLE = 1e-3
-"""A reference mean below this fraction of the largest one of the same observable in any group (the
-tension of a dry bed, ~1e-5 of a wet one's) is shown as ~0: a difference in % of it means nothing."""
+NEGLIGIBLE_SI = {"tension_near_crater_n": 2e-7}
+"""Reference means below these (SI) are shown as ~0, and a difference in % of them is not computed:
+2e-7 N is 1% of one liquid bridge's largest force between two mean grains (2 pi R gamma = 2.0e-5 N at
+R = 125 um, gamma = 0.025 N/m). A dry bed's tension under the crater (~4e-9 N, the viscous part of
+unloading contacts) is no tension at all."""
 
 
 def _cost(seconds: float) -> str:
@@ -94,8 +96,6 @@ def headline_table(table: pd.DataFrame, order: list[str],
         table = table[table.observable.isin(observables)]
     if table.empty:
         return "(no pairs yet)\n"
-    largest = table[table.rung == table.reference].groupby("observable").reference_mean.apply(
-        lambda s: s.abs().max())
     head = ["w", "rung", "CPU s per impact", "speed-up (same impacts)", *(t for t, _ in observables.values())]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     cost_note = []
@@ -109,8 +109,8 @@ def headline_table(table: pd.DataFrame, order: list[str],
             first = mine.iloc[0]
             n_group = int(first.impacts_paired)
             by_obs = {r.observable: r for r in mine.itertuples(index=False)}
-            tiny = {o: (o in by_obs and largest.get(o, 0) > 0
-                        and abs(by_obs[o].reference_mean) < NEGLIGIBLE * largest[o]) for o in observables}
+            tiny = {o: o in by_obs and abs(by_obs[o].reference_mean) < NEGLIGIBLE_SI.get(o, 0.0)
+                    for o in observables}
             if rung == first.reference:
                 if group == "all" and len(groups) > 1:
                     continue

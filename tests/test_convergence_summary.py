@@ -24,16 +24,17 @@ def _study():
     e_r = rng.normal(0.5, 0.1, n)
     n_ej = rng.normal(20, 4, n)
     tension = np.where(w > 0, 1e-3, 1e-9) * rng.uniform(0.5, 1.5, n)
+    ratio = np.where(w > 0, 5e4, 6.0) * rng.uniform(0.5, 1.5, n)  # P: heavy-tailed where grains come to rest
     ref = pd.DataFrame({**common, "rung": "faithful", "reference": "faithful", "e_r": e_r, "n_ej": n_ej,
-                        "tension_near_crater_n": tension, "cpu_time_s": 100.0, "wall_time_s": 100.0,
+                        "tension_near_crater_n": tension, "energy_ratio": ratio, "cpu_time_s": 100.0, "wall_time_s": 100.0,
                         "ran_on": "m1"})
     cut = pd.DataFrame({**common, "rung": "cut", "reference": "faithful",
                         "e_r": e_r + rng.normal(0, 0.01, n),
                         "n_ej": n_ej * np.where(w > 0, 1.0, 1.3) + rng.normal(0, 0.01, n),
-                        "tension_near_crater_n": tension * 1.5, "cpu_time_s": 10.0, "wall_time_s": 10.0,
+                        "tension_near_crater_n": tension * 1.5, "energy_ratio": ratio, "cpu_time_s": 10.0, "wall_time_s": 10.0,
                         "ran_on": ["m1"] * 18 + ["m2"] * 2})
     return convergence_table(pd.concat([ref, cut], ignore_index=True),
-                             observables=["e_r", "n_ej", "tension_near_crater_n"])
+                             observables=["e_r", "n_ej", "energy_ratio", "tension_near_crater_n"])
 
 
 def _cells(md: str) -> dict[tuple[str, str], list[str]]:
@@ -72,6 +73,9 @@ def test_a_reference_mean_near_zero_is_not_turned_into_a_percentage():
     assert cells[("0", "faithful")][11] == "~0" and cells[("0", "cut")][11] == "(reference ~0)"
     assert cells[("0.03", "faithful")][11].endswith(" N")  # the wet tension is real
     assert cells[("0.03", "cut")][11].startswith("+50.0 ± ")
+    # a wet P 1e4 times the dry one leaves the dry P a number: only a physical floor makes a mean ~0
+    assert cells[("0", "faithful")][7] not in ("~0", "") and float(cells[("0", "faithful")][7]) > 1
+    assert cells[("0", "cut")][7].startswith("**")
 
 
 def test_fewer_pairs_than_the_group_say_how_many_and_below_three_no_interval():
