@@ -102,30 +102,30 @@ def headline_table(table: pd.DataFrame, order: list[str],
     groups = headline_groups(table)
     for group in groups:
         rows = table[table.group == group]
+        pooled_of_several = group == "all" and len(groups) > 1
         for rung in order:
             mine = rows[rows.rung == rung]
             if mine.empty:
                 continue
             first = mine.iloc[0]
             n_group = int(first.impacts_paired)
-            by_obs = {r.observable: r for r in mine.itertuples(index=False)}
+            by_obs = {row.observable: row for _, row in mine.iterrows()}
             tiny = {o: o in by_obs and abs(by_obs[o].reference_mean) < NEGLIGIBLE_SI.get(o, 0.0)
                     for o in observables}
             if rung == first.reference:
-                if group == "all" and len(groups) > 1:
+                if pooled_of_several:
                     continue
                 points = int(mine.n_points.max()) if mine.n_points.notna().any() else None
                 where = f" on {points} points" if points else ""
                 cells = [f"{rung} (reference, n = {n_group}{where})", _cost(first.reference_cpu_s_per_impact), "1"]
-                cells += [reference_cell(pd.Series(by_obs[o]._asdict()), u, n_group, tiny[o]) if o in by_obs else ""
+                cells += [reference_cell(by_obs[o], u, n_group, tiny[o]) if o in by_obs else ""
                           for o, (_, u) in observables.items()]
             else:
-                pooled_of_several = group == "all" and len(groups) > 1
                 cells = [f"{rung} (n = {n_group})" if pooled_of_several else rung, _cost(first.cpu_s_per_impact),
                          f"{first.speedup_cpu:.0f}x"]
-                cells += [difference_cell(pd.Series(by_obs[o]._asdict()), n_group, tiny[o]) if o in by_obs else ""
+                cells += [difference_cell(by_obs[o], n_group, tiny[o]) if o in by_obs else ""
                           for o in observables]
-                if group != "all" or len(groups) == 1:
+                if not pooled_of_several:
                     where = f" at w = {_label(group)}" if group.startswith("w=") else ""
                     cost_note.append(f"{rung}{where}: {int(first.cost_pairs)} of {n_group} pairs, "
                                      f"{_cost(first.reference_cpu_s_per_impact)} against "
