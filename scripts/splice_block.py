@@ -28,7 +28,7 @@ def splice(text: str, name: str, block: str) -> str:
 
 def main(argv: list[str]) -> int:
     if len(argv) != 3:
-        print(__doc__.strip().splitlines()[2].strip(), file=sys.stderr)
+        print("usage: python scripts/splice_block.py TARGET NAME SOURCE", file=sys.stderr)
         return 2
     target, name, source = Path(argv[0]), argv[1], Path(argv[2])
     try:

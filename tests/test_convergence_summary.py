@@ -116,3 +116,8 @@ def test_splice_command_leaves_the_file_alone_on_a_missing_marker(tmp_path, caps
     readme.write_text("<!-- begin t --><!-- end t -->")
     assert splice_main([str(readme), "t", str(block)]) == 0
     assert readme.read_text() == "<!-- begin t -->\n| a |\n<!-- end t -->"
+
+
+def test_splice_command_with_wrong_arguments_says_how_to_call_it(capsys):
+    assert splice_main(["README.md"]) == 2
+    assert "usage: python scripts/splice_block.py TARGET NAME SOURCE" in capsys.readouterr().err
