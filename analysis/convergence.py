@@ -23,17 +23,19 @@ import pandas as pd
 from .stats import t_quantile_95
 
 CONVERGENCE_OBSERVABLES = ["e_r", "n_ej", "v_ej_launch", "v_ej_all_left", "v_ej_t_end", "energy_ratio",
-                           "ke_end_j", "crater_area_m2", "crater_excavated_area_m2", "compression_total_n",
+                           "ke_end_j", "ke_end_incident_j", "ke_end_airborne_j", "ke_end_bed_j",
+                           "crater_area_m2", "crater_excavated_area_m2", "compression_total_n",
                            "tension_total_n", "compression_near_crater_n", "tension_near_crater_n",
                            "tension_chain_mean_grains"]
 """The splash numbers a numerical setting must not move: restitution, ejecta count, each reading of
-the ejection speed, the energy ratio P, the kinetic energy left at t_end, the crater area and the
-excavated area (the crater without its threshold, analysis/splash.py), and the force network at t_end:
-the total compression and tension, the same under the crater (the totals lack the contacts among frozen
-grains, analysis/splash.py) and the tension chains' mean length (the paper's Figures 5-6). P =
-E_in / E_end is heavy-tailed (an impact whose grains are all nearly at rest at t_end has P ~ 1e4), so
-its mean and paired interval are ruled by a few impacts; E_end, its reciprocal up to the fixed E_in of
-a pair, carries the same information with a usable interval."""
+the ejection speed, the energy ratio P, the kinetic energy left at t_end and its three parts (the
+incident grain's, the grains' in flight, the bed's: which of them a bias in E_end comes from), the
+crater area and the excavated area (the crater without its threshold, analysis/splash.py), and the
+force network at t_end: the total compression and tension, the same under the crater (the totals lack
+the contacts among frozen grains, analysis/splash.py) and the tension chains' mean length (the paper's
+Figures 5-6). P = E_in / E_end is heavy-tailed (an impact whose grains are all nearly at rest at t_end
+has P ~ 1e4), so its mean and paired interval are ruled by a few impacts; E_end, its reciprocal up to
+the fixed E_in of a pair, carries the same information with a usable interval."""
 
 TOLERANCE = 0.10
 """A rung is accurate for an observable when the 95% interval of its paired difference contains zero

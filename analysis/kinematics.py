@@ -22,6 +22,11 @@ def grain_speeds_m_s(frame: pd.DataFrame) -> np.ndarray:
     return np.sqrt(_velocity_squared(frame))
 
 
+def grain_kinetic_energies_j(frame: pd.DataFrame) -> np.ndarray:
+    """Each grain's translational kinetic energy m_i |v_i|^2 / 2 in a snapshot, J."""
+    return 0.5 * frame["mass"].to_numpy(np.float64) * _velocity_squared(frame)
+
+
 def kinetic_energy_j(frame: pd.DataFrame) -> float:
     """Translational kinetic energy sum_i m_i |v_i|^2 / 2 of the grains in a snapshot, J."""
-    return float(0.5 * np.sum(frame["mass"].to_numpy(np.float64) * _velocity_squared(frame)))
+    return float(np.sum(grain_kinetic_energies_j(frame)))

@@ -42,6 +42,9 @@ Definitions (the same words stand in the README):
   along the bed and within half of it below the bed's highest contact) is integrated in every rung.
 - Energy ratio P = m_in V_in^2 / sum_i m_i |v_i|^2 over all grains (incident included) at the last
   full snapshot (t_end), as the paper defines it: kinetic energy before over kinetic energy after.
+  E_end (`ke_end_j`) is also given in three parts that sum to it: the incident grain's
+  (`ke_end_incident_j`), the bed grains' still in flight above h_lift (`ke_end_airborne_j`) and the
+  rest of the bed's (`ke_end_bed_j`).
 """
 
 from __future__ import annotations
@@ -58,7 +61,7 @@ from .contacts import PAIR_KEYWORDS, contact_frame, network_stats, read_contact_
 from .definitions import definitions
 from .dumps import pair_gran_local_columns, read_dump, read_dump_stacked
 from .files import DUMP_FULL, DUMP_INCIDENT, DUMP_MOTION, DUMP_PAIRS, read_statepoint
-from .kinematics import grain_speeds_m_s, kinetic_energy_j
+from .kinematics import grain_kinetic_energies_j, grain_speeds_m_s, kinetic_energy_j
 from .plane import geometry_of, to_plane
 from .surface import SurfaceProfile, surface_profile
 from .version import analysis_code_hash
@@ -252,13 +255,30 @@ def excavated_area_m2(before: SurfaceProfile, after: SurfaceProfile, target_x_m:
     return float(np.sum(fall[gap <= span_m / 2]) * before.bin_width_m)
 
 
+def airborne(frame: pd.DataFrame, before: SurfaceProfile, lift_height_m: float) -> np.ndarray:
+    """Which grains are in flight: centre more than h_lift (m) above the pre-impact surface at their x."""
+    return (frame.z.to_numpy() - before.at(frame.x.to_numpy())) > lift_height_m
+
+
 def surface_after(last: pd.DataFrame, before: SurfaceProfile, incident_id: int, lift_height_m: float) -> SurfaceProfile:
     """The bed's surface at t_end, leaving out grains still in flight (above h_lift over z_s)."""
     bed = last[last.id != incident_id]
-    airborne = (bed.z.to_numpy() - before.at(bed.x.to_numpy())) > lift_height_m
-    bed = bed[~airborne]
+    bed = bed[~airborne(bed, before, lift_height_m)]
     return surface_profile(bed.x.to_numpy(), bed.z.to_numpy(), bed.radius.to_numpy(), before.length_m,
                            before.window_m, before.bin_width_m)
+
+
+def kinetic_energy_parts_j(last: pd.DataFrame, before: SurfaceProfile, incident_id: int,
+                           lift_height_m: float) -> dict[str, float]:
+    """E_end split three ways, J: the incident grain, the bed grains still in flight (above h_lift over
+    z_s), and the bed itself. P and E_end are read at a fixed t_end while the incident grain and the
+    ejecta are mid-flight, so the split says which of them a difference in E_end between two settings
+    comes from (a setting that left the bed ringing would show in the third part)."""
+    incident = (last.id == incident_id).to_numpy()
+    flying = airborne(last, before, lift_height_m) & ~incident
+    ke = grain_kinetic_energies_j(last)
+    return {"ke_end_incident_j": float(ke[incident].sum()), "ke_end_airborne_j": float(ke[flying].sum()),
+            "ke_end_bed_j": float(ke[~incident & ~flying].sum())}
 
 
 def energy_ratio(ke_in_j: float, ke_end_j: float, speeds_m_s: np.ndarray, rest_speed_m_s: float | None) -> float:
@@ -323,6 +343,7 @@ def analyse_impact(run_dir: Path, analysis: dict[str, Any] | None = None, full: 
         "energy_ratio": energy_ratio(ke_in, ke_end, grain_speeds_m_s(last), rest_speed_m_s(sp)),
         "ke_in_j": ke_in,
         "ke_end_j": ke_end,
+        **kinetic_energy_parts_j(last, fine_before, inc_id, h_lift),
         "t_end_s": full[-1].timestep * dt,
         **crater(fine_before, after, target, an["crater_depth_diameters"] * dmean),
         "crater_excavated_area_m2": excavated_area_m2(fine_before, after, target, an["crater_span_diameters"] * dmean),

@@ -124,6 +124,7 @@ def _run_dir(tmp_path: Path) -> Path:
     end = [r[:] for r in bed]
     end[19] = [20, 1, D / 2, m, 19.5 * D, 0.0, TOP + 5 * D, 0.3, 0.0, 0.4, 0.0]  # ejected, flying
     end[20][6] = TOP - 2.5 * D  # and a hole beside it: a crater one grain wide, two deep
+    end[4][7] = 0.01  # a bed grain creeping in its place: the bed's share of E_end
     inc1 = [n + 1, 1, D / 2, m, 0.009, 0.0, TOP + 8 * D, 2.0, 0.0, 1.0, 0.0]
     (run / "dump.full").write_text(snap(0, bed + [inc0]) + snap(1000, end + [inc1]))
     inc_rows = []
@@ -154,8 +155,11 @@ def _run_dir(tmp_path: Path) -> Path:
 def test_a_constructed_impact_gives_its_hand_made_numbers(tmp_path):
     out = analyse_impact(_run_dir(tmp_path))
     m = 2.0e-8
-    ke_end = 0.5 * m * (0.3**2 + 0.4**2) + 0.5 * m * (2.0**2 + 1.0**2)
+    ke_end = 0.5 * m * (0.3**2 + 0.4**2) + 0.5 * m * (2.0**2 + 1.0**2) + 0.5 * m * 0.01**2
     assert out["ke_end_j"] == pytest.approx(ke_end)
+    assert out["ke_end_incident_j"] == pytest.approx(0.5 * m * (2.0**2 + 1.0**2))
+    assert out["ke_end_airborne_j"] == pytest.approx(0.5 * m * (0.3**2 + 0.4**2))  # grain 20, not the incident
+    assert out["ke_end_bed_j"] == pytest.approx(0.5 * m * 0.01**2)
     assert out["energy_ratio"] == pytest.approx(m * 5.0**2 / (2 * ke_end))  # P = m V^2 / sum m v^2
     assert out["n_ej"] == 1 and out["n_left"] == 1
     assert out["v_ej_launch"] == pytest.approx(0.5) and out["ejection_angle_deg"] == pytest.approx(
