@@ -315,6 +315,24 @@ def _dry_tension_claim(runs: pd.DataFrame):
                                  "gives tension on separation; none of it is cohesion")
 
 
+def _incident_share_claim(runs: pd.DataFrame):
+    """The incident grain's share of E_end over the impacts whose P is defined (a bed at rest at t_end
+    holds a leftover, not the impact's energy: analysis/splash.py, energy_ratio)."""
+    if why := _missing(runs, "ke_end_incident_j", "ke_end_j", "energy_ratio"):
+        return None, NOT_TESTABLE, why
+    total = pd.to_numeric(runs.ke_end_j, errors="coerce")
+    moving = (total > 0) & pd.to_numeric(runs.energy_ratio, errors="coerce").notna()
+    share = pd.to_numeric(runs.ke_end_incident_j, errors="coerce")[moving] / total[moving]
+    est = mean_estimate(share, points_of(runs[moving]))
+    if not est.estimable:
+        return est, NOT_TESTABLE, too_few(est)
+    if est.low > 0.5:
+        return est, REPRODUCED, "the 95% interval of the incident grain's share of E_end lies above one half"
+    if est.high < 0.5:
+        return est, NOT_REPRODUCED, "the 95% interval lies below one half: the ejecta in flight hold more"
+    return est, NOT_REPRODUCED, "not shown: the 95% interval contains one half"
+
+
 def _not_testable(why: str):
     return lambda runs: (None, NOT_TESTABLE, why)
 
@@ -381,6 +399,9 @@ CLAIMS: list[Claim] = [
     Claim("p_high_v_falls_with_w", "3.2", "at high V_in the trend reverses: moisture resists the dissipation (P falls)",
           "energy_ratio", "paired difference of P, wettest w minus dry, two highest V_in", "< 0",
           _paired_claim("energy_ratio", -1, speeds="high")),
+    Claim("incident_carries_most_energy", "3.2", "the incident grain carries most of the kinetic energy of the system",
+          "ke_end_incident_j / ke_end_j", "mean share of E_end held by the incident grain at t_end, impacts with P defined",
+          "> 0.5", _incident_share_claim),
     Claim("crater_area_falls_with_w", "3.1, 4", "higher moisture significantly decreases the crater's area",
           "crater_area_m2", "paired difference, wettest w minus dry (m2 in the plane)", "< 0",
           _paired_claim("crater_area_m2", -1)),

@@ -180,3 +180,29 @@ def test_fits_on_too_few_points_give_no_interval_and_no_error():
         assert math.isfinite(est.value) and not est.estimable
     exact = polyfit_estimate(x[:3], np.array([0.5, 0.6, 0.7]), 1, 1, np.array([0, 1, 2]))
     assert exact.value == pytest.approx(0.1) and exact.low <= 0.1 <= exact.high  # no residual: zero width
+
+
+def _energies(share: float, seed: int = 5) -> pd.DataFrame:
+    """Impacts whose incident grain holds `share` (+- 0.05) of E_end, plus, at 1 m/s, beds at rest at
+    t_end (P undefined) whose few 1e-20 J are all the bed's."""
+    rng = np.random.default_rng(seed)
+    runs = constructed()
+    total = 1e-7 * runs.incident_velocity
+    runs["ke_end_j"] = total
+    runs["ke_end_incident_j"] = total * np.clip(share + rng.normal(0, 0.05, len(runs)), 0, 1)
+    runs["energy_ratio"] = 5.0
+    rest = runs.incident_velocity == 1
+    runs.loc[rest, ["ke_end_j", "ke_end_incident_j", "energy_ratio"]] = [1e-20, 0.0, math.nan]
+    return runs
+
+
+def test_the_incident_grains_share_of_e_end_is_read_where_p_is_defined():
+    row = claims_table(_energies(0.8)).set_index("id").loc["incident_carries_most_energy"]
+    assert row.verdict == REPRODUCED
+    assert row.measured == pytest.approx(0.8, abs=0.02) and row.n == 120  # the 20 beds at rest left out
+    assert row.ci95_low > 0.5
+    low = claims_table(_energies(0.3)).set_index("id").loc["incident_carries_most_energy"]
+    assert low.verdict == NOT_REPRODUCED and low.ci95_high < 0.5 and "below one half" in low.why
+    even = claims_table(_energies(0.5, seed=9)).set_index("id").loc["incident_carries_most_energy"]
+    assert even.verdict == NOT_REPRODUCED and even.ci95_low < 0.5 < even.ci95_high
+    assert verdicts(claims_table(constructed()))["incident_carries_most_energy"] == NOT_TESTABLE
