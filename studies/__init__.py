@@ -1,6 +1,6 @@
 """Study scripts that use the library but are not part of it: the capillary pull-apart validation
 (`make validate`), the reference decks of liggghts_inputs/ (`make inputs`), the reproduction report,
-the bed check and the bed-sharing study."""
+the bed check, the bed-sharing study and the incident grain's flight behind a rung's E_end."""
 
 from __future__ import annotations
 
