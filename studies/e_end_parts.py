@@ -17,7 +17,6 @@ Markdown (stdout or --out).
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 from pathlib import Path
@@ -27,7 +26,7 @@ import pandas as pd
 
 from analysis.constants import G_M_S2
 from analysis.dumps import read_dump_stacked
-from analysis.files import DUMP_INCIDENT
+from analysis.files import DUMP_INCIDENT, read_statepoint
 from studies import emit
 from studies.reproduction import md_table
 
@@ -54,7 +53,7 @@ def run_energies(run_dir: Path, rebound_time_s: float) -> dict[str, float]:
     """flight_energies of one finished impact's dump.incident; NaN when the grain never rebounded."""
     if not math.isfinite(rebound_time_s):
         return dict.fromkeys(["ke_rebound_j", "ke_t_end_j", "mech_rebound_j", "mech_end_j"], math.nan)
-    dt = json.loads((run_dir / "statepoint.json").read_text())["numerics"]["timestep_s"]
+    dt = read_statepoint(run_dir)["numerics"]["timestep_s"]
     return flight_energies(read_dump_stacked(run_dir / DUMP_INCIDENT), dt, rebound_time_s)
 
 
