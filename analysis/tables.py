@@ -7,7 +7,7 @@ at any time, on a partly finished campaign too.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -73,28 +73,37 @@ def run_row(statepoint: dict[str, Any], splash: dict[str, Any], status: dict[str
     return row
 
 
-def finished_runs(run_dirs: Iterable[Path], with_status: bool = False) -> Iterable[tuple[dict[str, Any], ...]]:
+Planned = Mapping[Path, dict[str, Any]] | None
+"""Per run folder, the statepoint fields that define the run as its planner knows them (id, case_id,
+repeat, bed_id, point): they replace the file's, so a row's settings are what its id means, whatever the
+file says (campaign/integrity.py refuses a statepoint that disagrees; this makes the plan the source)."""
+
+
+def finished_runs(run_dirs: Iterable[Path], with_status: bool = False,
+                  planned: Planned = None) -> Iterable[tuple[dict[str, Any], ...]]:
     """(statepoint, splash) of every finished run, (statepoint, splash, status) with_status."""
     for run_dir in run_dirs:
         status = read_json(run_dir / STATUS) or {}
         sp, splash = read_json(run_dir / STATEPOINT), read_json(run_dir / SPLASH)
         if status.get("state") != DONE or sp is None or splash is None:
             continue
+        if planned is not None and run_dir in planned:
+            sp = {**sp, **planned[run_dir]}
         yield (sp, splash, status) if with_status else (sp, splash)
 
 
-def runs_table(run_dirs: Iterable[Path]) -> pd.DataFrame:
-    rows = [run_row(sp, splash, st) for sp, splash, st in finished_runs(run_dirs, with_status=True)]
+def runs_table(run_dirs: Iterable[Path], planned: Planned = None) -> pd.DataFrame:
+    rows = [run_row(sp, splash, st) for sp, splash, st in finished_runs(run_dirs, with_status=True, planned=planned)]
     if not rows:
         return pd.DataFrame(columns=KEY_COLUMNS + OBSERVABLES)
     frame = pd.DataFrame(rows)
     return frame.sort_values(["incident_velocity", "moisture", "case_id", "repeat"]).reset_index(drop=True)
 
 
-def ejecta_rows(run_dirs: Iterable[Path]) -> pd.DataFrame:
+def ejecta_rows(run_dirs: Iterable[Path], planned: Planned = None) -> pd.DataFrame:
     """One row per grain that left the surface, keyed by its run, case, V_in, w and repeat."""
     rows = []
-    for sp, splash in finished_runs(run_dirs):
+    for sp, splash in finished_runs(run_dirs, planned=planned):
         keys = {"run_id": sp["id"], "case_id": sp["case_id"],
                 "incident_velocity": sp["point"]["impact"]["incident_velocity_m_s"],
                 "moisture": sp["point"]["liquid"]["moisture"], "repeat": sp["repeat"]}
@@ -119,10 +128,10 @@ def beds_table(bed_dirs: Iterable[Path]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def energy_rows(run_dirs: Iterable[Path]) -> pd.DataFrame:
+def energy_rows(run_dirs: Iterable[Path], planned: Planned = None) -> pd.DataFrame:
     """Kinetic energy of all grains over time, one row per impact and full snapshot (J, s)."""
     rows = []
-    for sp, splash in finished_runs(run_dirs):
+    for sp, splash in finished_runs(run_dirs, planned=planned):
         point = sp["point"]
         for time_s, ke in splash.get("kinetic_energy_j", []):
             rows.append({"run_id": sp["id"], "case_id": sp["case_id"],
@@ -178,13 +187,14 @@ def summary_table(runs: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(columns).reset_index().rename(columns=dict(enumerate(group)))
 
 
-def write_tables(run_dirs: list[Path], tables_dir: Path, bed_dirs: list[Path] | None = None) -> dict[str, pd.DataFrame]:
+def write_tables(run_dirs: list[Path], tables_dir: Path, bed_dirs: list[Path] | None = None,
+                 planned: Planned = None) -> dict[str, pd.DataFrame]:
     """runs, ejecta, summary, energy (kinetic energy over time) and beds, each as .csv and .parquet,
     by rename."""
     tables_dir.mkdir(parents=True, exist_ok=True)
-    runs = runs_table(run_dirs)
-    tables = {"runs": runs, "ejecta": ejecta_rows(run_dirs), "summary": summary_table(runs),
-              "energy": energy_rows(run_dirs), "beds": beds_table(bed_dirs or [])}
+    runs = runs_table(run_dirs, planned)
+    tables = {"runs": runs, "ejecta": ejecta_rows(run_dirs, planned), "summary": summary_table(runs),
+              "energy": energy_rows(run_dirs, planned), "beds": beds_table(bed_dirs or [])}
     for name, frame in tables.items():
         write_frame(frame, tables_dir, name)
     return tables

@@ -42,13 +42,19 @@ ROW_GAP_DIAMETERS = 0.05
 
 
 def loose_packing(seed: int, count: int, mean_m: float, std_m: float, sigma: float,
-                  length_diameters: float, drop_height_diameters: float) -> LoosePacking:
+                  length_diameters: float, drop_height_diameters: float, version: int = 1) -> LoosePacking:
     """Draw `count` diameters and lay them in rows, each row as tight as its grains allow.
+
+    `version` is bed.loose_packing_version: this is version 1, pinned grain by grain by
+    tests/test_bedgen_pinned.py. Any change to what it draws (the order or number of random draws
+    included) is a new version beside it, so that existing bed ids keep their grains.
 
     The grains of a row are spread with random gaps over the bed length and each row sits just above
     the previous one, so no grain starts in contact, the packing is disordered, and the column is only
     about 1.5 times as tall as the settled bed: the drop is short and the grains arrive slowly.
     """
+    if version != 1:
+        raise ValueError(f"bed.loose_packing_version: {version!r}; this generator is version 1")
     rng = np.random.default_rng(seed)
     d = truncated_normal(rng, count, mean_m, std_m, sigma)
     d_max = mean_m + sigma * std_m

@@ -15,7 +15,7 @@ import sys
 import threading
 from pathlib import Path
 
-from .errors import EXIT_INTERRUPTED, CampaignError, SpecError
+from .errors import EXIT_ENVIRONMENT, EXIT_INTERRUPTED, CampaignError, SpecError
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -132,6 +132,12 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("campaign: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except OSError as exc:  # the workspace's files: a full disk, a file where a folder must be, ...
+        from .workspace import os_reason
+
+        where = exc.filename2 or exc.filename or "the workspace"  # a rename's target, not its temporary file
+        print(f"campaign: {where}: {os_reason(exc)}", file=sys.stderr)
+        return EXIT_ENVIRONMENT
 
 
 def _dispatch(args: argparse.Namespace) -> int:

@@ -13,6 +13,8 @@ import platform
 import shlex
 import sys
 import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import pandas as pd
@@ -24,12 +26,14 @@ from analysis.tables import write_frame, write_tables
 from analysis.transport import write_splash_functions
 
 from .binary import liggghts_path
+from .checksums import file_record
 from .errors import EXIT_OK, EXIT_RUN_FAILED, BinaryMissing, UsageError, WorkspaceBusy
 from .executors.base import CampaignOutcome, Executor, preflight
 from .executors.local import LocalExecutor
+from .integrity import damage, is_done, planned_record, splash_problem, tableable
 from .plan import Plan
-from .render import template_hash
-from .runs import damage, is_done
+from .render import require_templates, template_hash
+from .tableset import CAMPAIGN_TABLES, STUDY_TABLES, table_generation
 from .texts import plan_frame, splash_functions_text, summary_text
 from .workspace import DONE, FAILED, Workspace, atomic_write_json, atomic_write_text, read_json
 
@@ -50,10 +54,37 @@ def cmd_validate(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def build_tables(plan: Plan, ws: Workspace) -> dict[str, pd.DataFrame]:
-    """The tables from the runs that are done with their outputs intact (a damaged run is left out)."""
-    return write_tables([r.folder(ws) for r in plan.impacts if is_done(ws, r)], ws.tables_dir,
-                        [b.folder(ws) for b in plan.beds if is_done(ws, b)])
+@dataclass
+class Tables:
+    """One generation of a workspace's tables, and the finished runs it had to leave out, with why."""
+
+    frames: dict[str, pd.DataFrame]
+    left_out: dict[str, str] = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> pd.DataFrame:
+        return self.frames[name]
+
+    def say_left_out(self) -> None:
+        """On stderr: every finished run the tables do not hold, with the reason."""
+        if not self.left_out:
+            return
+        print(f"campaign: {len(self.left_out)} finished run(s) are left out of the tables:", file=sys.stderr)
+        for run_id, why in list(self.left_out.items())[:10]:
+            print(f"  {run_id}: {why}", file=sys.stderr)
+        if len(self.left_out) > 10:
+            print(f"  ... and {len(self.left_out) - 10} more (`campaign status` lists them)", file=sys.stderr)
+        print("campaign: the next `campaign run` makes a damaged run again; a run whose splash.json alone is "
+              "in doubt is analysed again by `campaign report` (without --tables-only)", file=sys.stderr)
+
+
+def build_tables(plan: Plan, ws: Workspace, out: Path) -> Tables:
+    """The tables, into `out`, from the finished runs that can be trusted (campaign/integrity.py), each
+    row with its settings from the plan's run of its id; the others are listed as left out."""
+    impacts, left_out = tableable(ws, plan.impacts)
+    beds, beds_left_out = tableable(ws, plan.beds)
+    frames = write_tables([r.folder(ws) for r in impacts], out, [b.folder(ws) for b in beds],
+                          planned={r.folder(ws): planned_record(r) for r in impacts})
+    return Tables(frames, {**left_out, **{f"bed {k}": v for k, v in beds_left_out.items()}})
 
 
 SLURM_FLAGS = ("slurm_partition", "slurm_time", "slurm_account", "slurm_cpus", "slurm_throttle",
@@ -86,6 +117,7 @@ def executor_for(args: argparse.Namespace, tables_command: str = "report") -> Ex
 def cmd_run(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     ws = Workspace(root)
     executor = executor_for(args)
+    require_templates()
     if args.dry_run:
         return _dry_run(plan, ws)
     if isinstance(executor, LocalExecutor):
@@ -98,7 +130,7 @@ def cmd_run(plan: Plan, root: Path, args: argparse.Namespace) -> int:
         tables = _tables_after(plan, ws)
     print(summary_text(tables["summary"]))
     print(f"\ntables: {ws.tables_dir}/ (runs.csv, runs.parquet, ejecta.csv, summary.csv)")
-    return _outcome_code(outcome, args)
+    return _outcome_code(outcome, args, tables)
 
 
 def _run_here(plan: Plan, ws: Workspace, executor: Executor, args: argparse.Namespace) -> int:
@@ -127,7 +159,7 @@ def _run_here(plan: Plan, ws: Workspace, executor: Executor, args: argparse.Name
           f"tables) {own:.1f} s = {100 * own / max(wall, 1e-9):.1f}% of it")
     print(f"\ntables: {ws.tables_dir}/ (runs.csv, runs.parquet, ejecta.csv, summary.csv)")
     print(f"runs:   {ws.root}/beds/<bed_id>/, {ws.impact_dir('<run_id>')}/")
-    return _outcome_code(outcome, args)
+    return _outcome_code(outcome, args, tables)
 
 
 def _append_history(ws: Workspace, row: dict) -> None:
@@ -151,18 +183,27 @@ def _append_history(ws: Workspace, row: dict) -> None:
         print(f"campaign: could not append to {path} ({exc.strerror})", file=sys.stderr)
 
 
-def _tables_after(plan: Plan, ws: Workspace) -> dict[str, pd.DataFrame]:
-    for line in reanalyse(plan, ws, only_changed=True):  # one table, one set of definitions
+def _tables_after(plan: Plan, ws: Workspace, by: str = "run", also: Callable[[Path], None] | None = None,
+                  replaces: tuple[str, ...] = CAMPAIGN_TABLES) -> Tables:
+    """Re-analyse what needs it (one table, one set of definitions), then one generation of tables;
+    `also` writes more tables into the same generation (a convergence study's)."""
+    for line in reanalyse(plan, ws, only_changed=True):
         print(f"campaign: could not re-analyse {line}", file=sys.stderr)
-    return build_tables(plan, ws)
+    with table_generation(ws.tables_dir, replaces, by=by) as out:
+        tables = build_tables(plan, ws, out)
+        if also is not None:
+            also(out)
+    tables.say_left_out()
+    return tables
 
 
-def _outcome_code(outcome: CampaignOutcome, args: argparse.Namespace) -> int:
-    if outcome.ok:
+def _outcome_code(outcome: CampaignOutcome, args: argparse.Namespace, tables: Tables) -> int:
+    if outcome.ok and not tables.left_out:
         return EXIT_OK
-    print(f"campaign: {len(outcome.beds_failed)} bed(s) and {len(outcome.impacts_failed)} impact(s) "
-          f"failed; `campaign status {args.sweep}{_workspace_flag(args)}` lists them with LIGGGHTS's error",
-          file=sys.stderr)
+    if not outcome.ok:
+        print(f"campaign: {len(outcome.beds_failed)} bed(s) and {len(outcome.impacts_failed)} impact(s) "
+              f"failed; `campaign status {args.sweep}{_workspace_flag(args)}` lists them with LIGGGHTS's error",
+              file=sys.stderr)
     return EXIT_RUN_FAILED
 
 
@@ -212,6 +253,8 @@ def cmd_converge(plan: Plan, root: Path, args: argparse.Namespace) -> int:
         _say_imported(imported, {r.id for r in merged.impacts}, args.imports)
     ws = Workspace(root)
     outcome = CampaignOutcome()
+    if not args.no_run:
+        require_templates()
     todo = without_imported(selected.merged_plan(), set(imported.run_id))
     if not args.no_run:
         print(f"convergence study: running {len(selected.rungs)} of {len(study.rungs)} rungs, "
@@ -225,20 +268,22 @@ def cmd_converge(plan: Plan, root: Path, args: argparse.Namespace) -> int:
             liggghts_path()
             atomic_write_json(root / SWEEP, plan.sweep.model_dump())
             outcome = executor.run(todo, ws)
-        _tables_after(merged, ws)
-        result = write_convergence(study, ws, imported)
+        result: dict = {}
+        tables = _tables_after(merged, ws, by="converge", replaces=CAMPAIGN_TABLES + STUDY_TABLES,
+                               also=lambda out: result.update(write_convergence(study, ws, imported, out)))
     print(result["markdown"])
     print("beds (packing and preparation cost, paired by seed and moisture):\n" + result["beds_markdown"])
     print(f"tables: {ws.tables_dir}/convergence.csv, .parquet, .md, convergence_summary.md (the short one), "
           "convergence_beds.*, convergence_runs.*"
           + (f"; figure: {result['figure']}" if result["figure"] else ""))
-    return EXIT_OK if outcome.ok else EXIT_RUN_FAILED
+    return EXIT_OK if outcome.ok and not tables.left_out else EXIT_RUN_FAILED
 
 
 def cmd_run_one(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     from .converge import runnable_plan
     from .executors.slurm import run_one
 
+    require_templates()
     return run_one(runnable_plan(plan.sweep), Workspace(root), bed_id=args.bed, impact_id=args.impact)
 
 
@@ -293,7 +338,7 @@ def status_frame(plan: Plan, ws: Workspace) -> pd.DataFrame:
         broken = damage(ws, run) if st.get("state") == DONE else None
         state = DAMAGED if broken else shown_state(st)
         rows.append({"kind": run.kind, "id": run.id, "state": state,
-                     "reason": st.get("reason", "") if state == FAILED else ("outputs changed" if broken else ""),
+                     "reason": st.get("reason", "") if state == FAILED else ("damaged" if broken else ""),
                      "attempt": st.get("attempt", 0), "wall_time_s": st.get("wall_time_s"),
                      "error": broken or st.get("error", ""),
                      "template_hash": (read_json(run.folder(ws) / STATEPOINT) or {}).get("template_hash")})
@@ -303,6 +348,9 @@ def status_frame(plan: Plan, ws: Workspace) -> pd.DataFrame:
 def cmd_status(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     from .converge import workspace_plan
 
+    if not root.is_dir():
+        raise UsageError(f"{root}: no workspace there (nothing of this sweep has run in it); `campaign run "
+                         f"{args.sweep}` makes it, or give the --workspace a campaign ran in")
     ws = Workspace(root)
     plan = workspace_plan(plan)  # a study's runs are its rungs', not the sweep's own settings'
     frame = status_frame(plan, ws)
@@ -317,6 +365,10 @@ def cmd_status(plan: Plan, root: Path, args: argparse.Namespace) -> int:
         print(f"\n{int((frame.state == STALE).sum())} run(s) say running but the process that ran them is gone "
               "(the campaign was killed): they are not done and the next `campaign run` runs them again")
     done = frame[frame.state == DONE]
+    reread = [i for i in done[done.kind == "impact"].id if splash_problem(ws.impact_dir(i))]
+    if reread:
+        print(f"\n{len(reread)} finished impact(s) have no trustworthy {SPLASH} (missing, edited or never "
+              "checksummed); `campaign report` analyses their checked dumps again")
     current = template_hash()
     stale = done[done.template_hash.notna() & (done.template_hash != current)]
     if len(stale):
@@ -341,13 +393,17 @@ def reanalyse(plan: Plan, ws: Workspace, only_changed: bool = False) -> list[str
             continue
         made = read_json(run_dir / SPLASH) or {}
         if (only_changed and made.get("analysis") == run.point["analysis"]
-                and made.get("analysis_code") == analysis_code_hash()):
+                and made.get("analysis_code") == analysis_code_hash() and splash_problem(run_dir) is None):
             continue
         try:
-            atomic_write_json(run_dir / SPLASH, analyse_impact(run_dir, run.point["analysis"]))
+            splash = analyse_impact(run_dir, run.point["analysis"])
         except Exception as exc:  # a damaged run must not hide the others, nor stay with old numbers
-            (run_dir / SPLASH).unlink(missing_ok=True)
-            problems.append(f"{run.id}: {type(exc).__name__}: {exc} (left out of the tables)")
+            why = f"its re-analysis failed ({type(exc).__name__}: {exc}); the {SPLASH} it had is kept"
+            Workspace.set_status(run_dir, **{**ws.status(run_dir), "damaged": why})
+            problems.append(f"{run.id}: {type(exc).__name__}: {exc} (marked damaged, left out of the tables)")
+            continue
+        atomic_write_json(run_dir / SPLASH, splash)  # an OSError here (a full disk) keeps the old one
+        Workspace.set_status(run_dir, **{**ws.status(run_dir), "splash": file_record(run_dir / SPLASH)})
     return problems
 
 
@@ -373,35 +429,31 @@ def _report(plan: Plan, ws: Workspace, args: argparse.Namespace) -> int:
     if not args.tables_only:
         for line in reanalyse(plan, ws, only_changed=not args.reanalyse_all):
             print(f"campaign: could not re-analyse {line}", file=sys.stderr)
-    tables = build_tables(plan, ws)
-    n_done = len(tables["runs"])
-    missing = len(plan.impacts) - n_done
-    print(summary_text(tables["summary"]))
-    print(f"\ntables:  {ws.tables_dir}/ from {n_done} finished impacts"
-          + (f"; {missing} of {len(plan.impacts)} not finished yet" if missing else ""))
-    paper = _paper_tables(plan, tables)
-    tested = paper["runs"]
-    claims = claims_table(tested)
-    write_frame(claims, ws.tables_dir, "claims")
-    print("\nthe paper's statements (tables/claims.csv):")
-    print(claims_text(claims))
-    experiments = experiments_table(tested)
-    write_frame(experiments, ws.tables_dir, "experiments")
-    print("\nagainst experiments (tables/experiments.csv):")
-    print(experiments_text(experiments))
-    functions = write_splash_functions(tested, paper["ejecta"], ws.tables_dir)
-    if len(functions):
-        print("\nsplash functions (tables/splash_functions.csv, .json):")
-        print(splash_functions_text(functions))
+    with table_generation(ws.tables_dir, CAMPAIGN_TABLES, by="report") as out:
+        tables = build_tables(plan, ws, out)
+        n_done = len(tables["runs"])
+        missing = len(plan.impacts) - n_done - len([k for k in tables.left_out if not k.startswith("bed ")])
+        print(summary_text(tables["summary"]))
+        print(f"\ntables:  {ws.tables_dir}/ from {n_done} finished impacts"
+              + (f"; {missing} of {len(plan.impacts)} not finished yet" if missing else ""))
+        paper = _paper_tables(plan, tables.frames)
+        tested = paper["runs"]
+        claims = claims_table(tested)
+        write_frame(claims, out, "claims")
+        print("\nthe paper's statements (tables/claims.csv):")
+        print(claims_text(claims))
+        experiments = experiments_table(tested)
+        write_frame(experiments, out, "experiments")
+        print("\nagainst experiments (tables/experiments.csv):")
+        print(experiments_text(experiments))
+        functions = write_splash_functions(tested, paper["ejecta"], out)
+        if len(functions):
+            print("\nsplash functions (tables/splash_functions.csv, .json):")
+            print(splash_functions_text(functions))
     if n_done and not args.tables_only:
-        _figures_and_page(ws, tables, args)
-    damaged = [r.id for r in plan.impacts if ws.is_done(r.folder(ws)) and damage(ws, r)]
-    if damaged:
-        print(f"campaign: {len(damaged)} finished impact(s) have damaged outputs and are left out of the tables: "
-              f"{', '.join(damaged[:5])}{' ...' if len(damaged) > 5 else ''}; `campaign status` says what changed, "
-              "the next `campaign run` runs them again", file=sys.stderr)
-        return EXIT_RUN_FAILED
-    return EXIT_OK
+        _figures_and_page(ws, tables.frames, args)
+    tables.say_left_out()
+    return EXIT_RUN_FAILED if tables.left_out else EXIT_OK
 
 
 def _paper_tables(plan: Plan, tables: dict[str, pd.DataFrame]) -> dict[str, pd.DataFrame]:

@@ -14,13 +14,14 @@ import json
 import math
 import re
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 
 from .plan import BedRun, ImpactRun, Plan, make_plan
 from .spec import SECTIONS, Sweep, expand_rungs, is_rung_setting, rung_sweep
-from .workspace import DONE
+from .workspace import DONE, atomic_write_text
 
 if TYPE_CHECKING:
     from .workspace import Workspace
@@ -188,7 +189,7 @@ def bed_rows(study: Study, ws: Workspace) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def write_bed_convergence(study: Study, ws: Workspace) -> str:
+def write_bed_convergence(study: Study, ws: Workspace, tables_dir: Path) -> str:
     """tables/convergence_beds.{csv,parquet,md}: each rung's beds against its reference's, paired by
     seed and moisture: packing measures and the preparation's CPU cost (a bed chain, not an impact)."""
     from analysis.convergence import PACKING_OBSERVABLES, convergence_table, markdown_table
@@ -196,7 +197,7 @@ def write_bed_convergence(study: Study, ws: Workspace) -> str:
 
     rows = bed_rows(study, ws)
     table = convergence_table(rows, PACKING_OBSERVABLES, by=("moisture",)) if not rows.empty else pd.DataFrame()
-    write_frame(table, ws.tables_dir, "convergence_beds")
+    write_frame(table, tables_dir, "convergence_beds")
     labels = {r.name: settings_label(r.settings) for r in study.rungs}
     order = [r.name for r in study.rungs]
     # one table per moisture: a wet bed is wetted from the dry bed of its seed, so pooling the two
@@ -204,7 +205,7 @@ def write_bed_convergence(study: Study, ws: Workspace) -> str:
     groups = [g for g in dict.fromkeys(table.group) if g != "all"] if not table.empty else []
     md = "".join(f"{g}:\n\n" + markdown_table(table, labels, order, group=g) + "\n" for g in groups) or "(no beds yet)\n"
     md = md.replace("CPU s/impact", "CPU s/bed chain")
-    (ws.tables_dir / "convergence_beds.md").write_text(md)
+    atomic_write_text(tables_dir / "convergence_beds.md", md)
     return md
 
 
@@ -214,9 +215,11 @@ def study_rows(study: Study, ws: Workspace, imported: pd.DataFrame | None = None
     from analysis.tables import runs_table
 
     from .archive import with_imports
+    from .integrity import planned_record, tableable
 
     members = study.membership()
-    runs = runs_table([ws.impact_dir(i) for i in members.run_id.unique()])
+    ours, _ = tableable(ws, study.merged_plan().impacts)  # a damaged run is left out, as by the tables
+    runs = runs_table([r.folder(ws) for r in ours], planned={r.folder(ws): planned_record(r) for r in ours})
     if imported is not None and not imported.empty:
         imported = imported[imported.run_id.isin(set(members.run_id))]
     runs = with_imports(runs, imported)
@@ -225,7 +228,8 @@ def study_rows(study: Study, ws: Workspace, imported: pd.DataFrame | None = None
     return members.merge(runs.drop(columns=["bed_id"], errors="ignore"), on="run_id", how="inner")
 
 
-def write_convergence(study: Study, ws: Workspace, imported: pd.DataFrame | None = None) -> dict[str, Any]:
+def write_convergence(study: Study, ws: Workspace, imported: pd.DataFrame | None = None,
+                      tables_dir: Path | None = None) -> dict[str, Any]:
     """tables/convergence.{csv,parquet,md} and figures/convergence.png from the finished impacts (and
     the imported ones); with more than one moisture, each moisture's own table (in convergence.md) and
     figure too; tables/convergence_summary.md, the short table a README shows (analysis/
@@ -236,18 +240,19 @@ def write_convergence(study: Study, ws: Workspace, imported: pd.DataFrame | None
     from analysis.convergence_summary import headline_table
     from analysis.tables import write_frame
 
+    tables_dir = tables_dir or ws.tables_dir
     members = study.membership()
-    beds_md = write_bed_convergence(study, ws)
+    beds_md = write_bed_convergence(study, ws, tables_dir)
     rows = study_rows(study, ws, imported)
     if rows.empty:
         return {"table": pd.DataFrame(), "markdown": "(no finished impacts)\n", "figure": None,
                 "beds_markdown": beds_md}
-    write_frame(rows, ws.tables_dir, "convergence_runs")
+    write_frame(rows, tables_dir, "convergence_runs")
     table = convergence_table(rows)
     if not table.empty:
         table = table.merge(bed_costs(study, ws), on="rung", how="left")
         table["settings"] = table.rung.map(dict(zip(members.rung, members.settings)))
-    write_frame(table, ws.tables_dir, "convergence")
+    write_frame(table, tables_dir, "convergence")
     order = [r.name for r in study.rungs]
     labels = {r.name: settings_label(r.settings) for r in study.rungs}
     md = markdown_table(table, labels, order) if not table.empty else "(no pairs yet)\n"
@@ -255,8 +260,8 @@ def write_convergence(study: Study, ws: Workspace, imported: pd.DataFrame | None
     per_moisture = moistures if len(moistures) > 1 else []  # a shortcut may act on wet beds only
     md += "".join(f"\n{g}:\n\n" + markdown_table(table, labels, order, group=g) for g in per_moisture)
     md += "\n" + LEGEND if not table.empty else ""
-    (ws.tables_dir / "convergence.md").write_text(md)
-    (ws.tables_dir / "convergence_summary.md").write_text(headline_table(table, order))
+    atomic_write_text(tables_dir / "convergence.md", md)
+    atomic_write_text(tables_dir / "convergence_summary.md", headline_table(table, order))
     figure = plot_convergence(table, ws.figures_dir / "convergence.png") if not table.empty else None
     for group in per_moisture:
         plot_convergence(table, ws.figures_dir / f"convergence_{group.replace('=', '')}.png", group=group)

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .spec import schema_defaults
+from .spec import ID_NEUTRAL_VALUES, schema_defaults
 
 
 def _normalise(value: Any) -> Any:
@@ -30,10 +30,13 @@ def _normalise(value: Any) -> Any:
 
 
 _DEFAULTS = {s: {k: _normalise(v) for k, v in block.items()} for s, block in schema_defaults().items()}
+for (_section, _field), _value in ID_NEUTRAL_VALUES.items():
+    _DEFAULTS[_section][_field] = _normalise(_value)
 
 
 def identity(point: dict[str, Any]) -> dict[str, Any]:
-    """The normalised point without the settings at their schema default (spec.schema_defaults)."""
+    """The normalised point without the settings at their schema default (spec.schema_defaults), or at
+the value spec.ID_NEUTRAL_VALUES names for them."""
     out = {}
     for key, value in _normalise(point).items():
         defaults = _DEFAULTS.get(key)

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import jinja2
+import jinja2.meta
 import numpy as np
 
 from . import physics
@@ -27,6 +28,7 @@ from .derive import (
     smallest_contact_time_s,
     steps_for,
 )
+from .errors import EnvironmentProblem
 from .liquid import capillary_block
 
 if TYPE_CHECKING:
@@ -80,6 +82,31 @@ def environment() -> jinja2.Environment:
 
 RUN_TEMPLATES = ("bed.in.j2", "impact.in.j2", "partials/*.j2")
 """The templates campaign runs are made of (validation and benchmark decks are not)."""
+
+
+RUN_DECKS = ("bed.in.j2", "impact.in.j2")
+
+
+def require_templates() -> None:
+    """Every deck template and every partial it includes can be loaded, or EnvironmentProblem (exit 3)
+    with the reason, before any run starts: a package installed without them (a wheel that left out
+    templates/) otherwise started the campaign and failed every run with TemplateNotFound."""
+    env = environment()
+    todo, seen = list(RUN_DECKS), set()
+    try:
+        while todo:
+            name = todo.pop()
+            if name in seen:
+                continue
+            seen.add(name)
+            source, _, _ = env.loader.get_source(env, name)
+            todo += [n for n in jinja2.meta.find_referenced_templates(env.parse(source)) if n is not None]
+    except jinja2.TemplateNotFound as exc:
+        raise EnvironmentProblem(f"the deck template {exc.name} is not in {TEMPLATE_DIR} (a package installed "
+                                 "without its templates?); set CAMPAIGN_TEMPLATES to a folder that holds "
+                                 "them, or install the package from its source folder") from None
+    except jinja2.TemplateSyntaxError as exc:
+        raise EnvironmentProblem(f"the deck template {exc.name} cannot be read: {exc.message} (line {exc.lineno})") from None
 
 
 def template_hash() -> str:

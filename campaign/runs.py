@@ -6,8 +6,8 @@ stiffness). An impact runs on its bed. Every executor (local threads, SLURM task
 
 A run is prepared from scratch in its own folder (an unfinished one is emptied first), so running a
 campaign again finishes what did not finish and touches nothing that did. Its statepoint.json holds the
-payload its id is the hash of, so a folder whose content does not match its name is found
-(`check_identity`).
+payload its id is the hash of, and the finished run records the checksums of what it made, so a folder
+whose content is not the plan's run of its name is found (campaign/integrity.py).
 """
 
 from __future__ import annotations
@@ -38,7 +38,6 @@ from analysis.files import (
     STATEPOINT,
     atomic_write_json,
     atomic_write_text,
-    read_json,
 )
 from analysis.health import impact_problem, read_full_dump
 from analysis.logfile import run_cost
@@ -49,9 +48,8 @@ from analysis.splash import analyse_impact
 from . import __version__, physics
 from .bedgen import loose_packing, write_data_file
 from .binary import liggghts_path, version_banner
+from .checksums import file_record, fingerprint
 from .derive import derive_numerics, sleep_settings
-from .errors import RunIdentityError
-from .identity import point_id
 from .process import run_liggghts
 from .render import bed_context, impact_context, render, template_hash
 from .workspace import DONE, FAILED, RUNNING, Workspace, reset_run_dir
@@ -139,7 +137,8 @@ class BedRun:
             link(run_dir, ws.bed_dir(self.parent.id) / BED_DATA, "parent.data")
             return
         packing = loose_packing(self.seed, g["count"], g["diameter_mean_m"], g["diameter_std_m"],
-                                g["truncation_sigma"], b["length_diameters"], b["drop_height_diameters"])
+                                g["truncation_sigma"], b["length_diameters"], b["drop_height_diameters"],
+                                version=b.get("loose_packing_version", 1))
         write_data_file(run_dir / "grains.data", packing, g["density_kg_m3"], self.point["shortcuts"]["geometry"])
 
     def _packing(self, run_dir: Path) -> dict[str, Any]:
@@ -228,62 +227,13 @@ class ImpactRun:
     def _analyse(self, run_dir: Path, frames: list | None) -> dict[str, Any]:
         try:
             atomic_write_json(run_dir / SPLASH, analyse_impact(run_dir, full=frames))
-            return {"state": DONE, "outputs": fingerprint(run_dir, self.outputs)}
+            return {"state": DONE, "outputs": fingerprint(run_dir, self.outputs), "splash": file_record(run_dir / SPLASH)}
         except Exception as exc:  # the analysis of one run must not stop the campaign
             return {"state": FAILED, "reason": "analysis_failed", "traceback": traceback.format_exc(),
                     "error": f"analysis failed: {type(exc).__name__}: {exc}"}
 
 
 Run = BedRun | ImpactRun
-
-
-def expected_id(statepoint: dict[str, Any]) -> str | None:
-    """The id a statepoint's identity payload hashes to (None for records without one)."""
-    ident = statepoint.get("identity")
-    if ident is None:
-        return None
-    if statepoint.get("kind") == "impact":
-        return point_id({"case_id": point_id(ident["case"]), "repeat": ident["repeat"]})
-    return point_id(ident)
-
-
-def check_identity(run_dir: Path) -> None:
-    """A run folder must hold the run its name says: its statepoint's identity hashes to its name."""
-    sp = read_json(run_dir / STATEPOINT)
-    if sp is None:
-        return
-    got = expected_id(sp)
-    if got is not None and got != run_dir.name:
-        raise RunIdentityError(
-            f"{run_dir}: this folder holds run {got}, not {run_dir.name} (copied or edited by hand?); move it "
-            "out of the workspace or delete it, and the next `campaign run` makes the run again")
-
-
-def fingerprint(run_dir: Path, names: tuple[str, ...]) -> dict[str, int]:
-    """The sizes of a finished run's outputs (those it wrote), recorded so a later change shows."""
-    return {n: (run_dir / n).stat().st_size for n in names if (run_dir / n).exists()}
-
-
-def damage(ws: Workspace, run: Run) -> str | None:
-    """Why a run whose status says done no longer has the outputs it finished with, or None."""
-    run_dir = run.folder(ws)
-    for name, size in (ws.status(run_dir).get("outputs") or {}).items():
-        path = run_dir / name
-        if not path.exists():
-            return f"{name} is missing"
-        if path.stat().st_size != size:
-            return f"{name} changed ({size} bytes when the run finished, {path.stat().st_size} now)"
-    return None
-
-
-def is_done(ws: Workspace, run: Run) -> bool:
-    """Done, by its status, with its outputs as it left them (a damaged run is not done: it runs
-    again); a done folder that holds another run than its name says is an error."""
-    run_dir = run.folder(ws)
-    if not ws.is_done(run_dir):
-        return False
-    check_identity(run_dir)
-    return damage(ws, run) is None
 
 
 def provenance() -> dict[str, Any]:
@@ -309,8 +259,10 @@ def shortcuts_record(point: dict[str, Any], num: Any) -> dict[str, Any]:
 
 
 def link(run_dir: Path, target: Path, name: str) -> None:
-    """A relative link in the run folder, so the deck names only fixed file names."""
-    os.symlink(os.path.relpath(target, run_dir), run_dir / name)
+    """A relative link in the run folder, so the deck names only fixed file names. It is made between
+    the real folders: a link computed on the path as written would miss when impacts/ or beds/ is itself
+    a link to other storage (".." climbs the real tree)."""
+    os.symlink(os.path.relpath(os.path.realpath(target), os.path.realpath(run_dir)), run_dir / name)
 
 
 def launch(ws: Workspace, run_dir: Path, deck: str, attempt: int) -> tuple[Any, dict[str, Any]]:

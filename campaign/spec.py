@@ -113,6 +113,14 @@ class Material(Section):
     )
 
 
+LOOSE_PACKING_VERSIONS = (1,)
+"""The loose-packing generators campaign/bedgen.py has (bed.loose_packing_version)."""
+
+ID_NEUTRAL_VALUES = {("bed", "loose_packing_version"): 1}
+"""Settings whose run ids leave out this value rather than their default: the value every workspace's
+ids were made with before the setting existed, which a later default must not take over."""
+
+
 class Bed(Section):
     """The settled bed: a periodic strip of grains dropped and cooled until at rest."""
 
@@ -192,6 +200,13 @@ class Bed(Section):
         description="relax_dry: a wet bed is the dry bed of the same seed, wetted and cooled again under "
         "cohesion (same packing at every w, so moisture is compared on the same grains); drop_wet: "
         "the loose packing is dropped and settled wet",
+    )
+    loose_packing_version: Literal[LOOSE_PACKING_VERSIONS] = Field(
+        1,
+        description="which generator draws the seeded loose packing a base bed drops from (campaign/bedgen.py): "
+        "1, rows of grains with random gaps. A changed generator is a new version, never a change of 1, so a "
+        "bed id always means the same grains (tests/test_bedgen_pinned.py pins version 1's first grains); "
+        "ids leave out version 1, the generator of every bed made before this setting existed",
     )
 
 

@@ -81,8 +81,10 @@ class Workspace:
         try:
             self.root.mkdir(parents=True, exist_ok=True)
             probe = self.root / f".probe.{os.getpid()}"
-            probe.write_text("ok")
-            probe.unlink()
+            try:
+                probe.write_text("ok")
+            finally:
+                probe.unlink(missing_ok=True)
         except OSError as exc:
             raise WorkspaceUnusable(f"{self.root}: cannot write into the workspace ({os_reason(exc)}); "
                                     "choose another --workspace") from None
@@ -110,6 +112,8 @@ def os_reason(exc: OSError) -> str:
         return "read-only or not permitted"
     if exc.errno in (errno.ENOTDIR, errno.EEXIST):
         return "a file stands where a folder must be"
+    if exc.errno == errno.EISDIR:
+        return "a folder stands where a file must be"
     return exc.strerror or str(exc)
 
 

@@ -139,7 +139,7 @@ def test_damaged_dumps_are_reported_left_out_and_redone(finished, slow_sweep, re
     status = campaign("status", str(slow_sweep), "--workspace", str(finished))
     assert status.returncode == 1 and "damaged" in status.stdout and victim.name in status.stdout
     report = campaign("report", str(slow_sweep), "--workspace", str(finished), "--tables-only")
-    assert report.returncode == 1 and "damaged outputs" in report.stderr
+    assert report.returncode == 1 and "left out of the tables" in report.stderr and victim.name in report.stderr
     assert victim.name not in set(pd.read_csv(finished / "tables" / "runs.csv").run_id)
     again = campaign("run", str(slow_sweep), "--workspace", str(finished))
     assert again.returncode == 0, again.stderr
@@ -184,3 +184,215 @@ def test_a_binary_that_is_not_liggghts_is_refused_before_anything_runs(tmp_path,
                       env={**os.environ, "CAMPAIGN_LIGGGHTS": shutil.which("false")})
     assert result.returncode == 3 and "is not a LIGGGHTS binary" in result.stderr
     assert not (tmp_path / "ws").exists()
+
+
+# ------------------------------------------------- a workspace edited or damaged: never a wrong table, exit 0
+# Each case below gave a wrong or short table with exit 0 before campaign/integrity.py: the run must be
+# shown damaged by `status` (exit 1), left out of `report`'s tables with its id and the reason (exit 1),
+# and made again by `run`, after which the tables are those of an uninterrupted campaign.
+
+def _edit_json(path: Path, change) -> None:
+    data = json.loads(path.read_text())
+    change(data)
+    path.write_text(json.dumps(data))
+
+
+def _set_point(sp: dict) -> None:
+    sp["point"]["impact"]["incident_velocity_m_s"] = 9.0
+    sp["point"]["liquid"]["moisture"] = 0.02
+
+
+def _same_size_edit(path: Path) -> None:
+    """One digit of the last snapshot changed: the file keeps its size."""
+    data = bytearray(path.read_bytes())
+    at = data.rindex(b"0.0") + 2
+    data[at:at + 1] = b"7" if data[at:at + 1] != b"7" else b"3"
+    path.write_bytes(bytes(data))
+
+
+EDITS = {
+    "statepoint's V_in and w edited": ("V_in is 9.0", lambda d: _edit_json(d / "statepoint.json", _set_point)),
+    "statepoint's identity deleted": ("no readable identity",
+                                      lambda d: _edit_json(d / "statepoint.json", lambda sp: sp.pop("identity"))),
+    "statepoint's case_id deleted": ("case_id is None",
+                                     lambda d: _edit_json(d / "statepoint.json", lambda sp: sp.pop("case_id"))),
+    "statepoint's numerics edited": ("statepoint.json changed", lambda d: _edit_json(
+        d / "statepoint.json", lambda sp: sp["numerics"].update(timestep_s=1.0))),
+    "statepoint deleted": ("statepoint.json is missing", lambda d: (d / "statepoint.json").unlink()),
+    "statepoint unreadable": ("statepoint.json is missing or unreadable",
+                              lambda d: (d / "statepoint.json").write_text('{"kind": "imp')),
+    "status without outputs, dumps gone": ("records no outputs", lambda d: (
+        [p.unlink() for p in d.glob("dump.*")], (d / "status.json").write_text('{"state": "done"}'))),
+    "dump edited, same size": ("same size, other content", lambda d: _same_size_edit(d / "dump.full")),
+}
+
+
+@pytest.mark.parametrize("edit", list(EDITS), ids=list(EDITS))
+def test_an_edited_or_damaged_run_is_shown_left_out_and_redone(finished, slow_sweep, reference, edit):
+    needle, apply = EDITS[edit]
+    victim = sorted((finished / "impacts").iterdir())[1]
+    apply(victim)
+    status = campaign("status", str(slow_sweep), "--workspace", str(finished))
+    assert status.returncode == 1 and "damaged" in status.stdout and victim.name in status.stdout, status.stdout
+    assert needle.replace("V_in is", "incident_velocity_m_s is") in status.stdout, status.stdout
+    report = campaign("report", str(slow_sweep), "--workspace", str(finished), "--tables-only")
+    assert report.returncode == 1 and "Traceback" not in report.stderr, report.stderr
+    assert "left out of the tables" in report.stderr and victim.name in report.stderr
+    runs = pd.read_csv(finished / "tables" / "runs.csv")
+    assert victim.name not in set(runs.run_id) and len(runs) == len(reference) - 1
+    assert set(zip(runs.incident_velocity, runs.moisture)) <= set(zip(reference.incident_velocity, reference.moisture))
+    again = campaign("run", str(slow_sweep), "--workspace", str(finished))
+    assert again.returncode == 0, again.stderr
+    assert_as_uninterrupted(finished, reference)
+
+
+def test_a_folder_holding_another_run_is_damaged_and_redone(finished, slow_sweep, reference):
+    first, second = sorted((finished / "impacts").iterdir())[:2]
+    shutil.rmtree(second)
+    shutil.copytree(first, second, symlinks=True)
+    status = campaign("status", str(slow_sweep), "--workspace", str(finished))
+    assert status.returncode == 1 and f"of impact {first.name}, not of impact {second.name}" in status.stdout
+    report = campaign("report", str(slow_sweep), "--workspace", str(finished), "--tables-only")
+    assert report.returncode == 1 and second.name in report.stderr
+    assert campaign("run", str(slow_sweep), "--workspace", str(finished)).returncode == 0
+    assert_as_uninterrupted(finished, reference)
+
+
+def test_an_edited_splash_is_left_out_then_analysed_again(finished, slow_sweep, reference):
+    victim = sorted((finished / "impacts").iterdir())[2]
+    _edit_json(victim / "splash.json", lambda s: s.update(e_r=0.999, n_ej=999))
+    status = campaign("status", str(slow_sweep), "--workspace", str(finished))
+    assert status.returncode == 0 and "no trustworthy splash.json" in status.stdout  # the dumps are whole
+    tables_only = campaign("report", str(slow_sweep), "--workspace", str(finished), "--tables-only")
+    assert tables_only.returncode == 1 and victim.name in tables_only.stderr
+    assert 999 not in set(pd.read_csv(finished / "tables" / "runs.csv").n_ej)
+    report = campaign("report", str(slow_sweep), "--workspace", str(finished))
+    assert report.returncode == 0, report.stderr
+    assert_as_uninterrupted(finished, reference)
+
+
+def _size_only_records(run_dir: Path) -> None:
+    """status.json as an earlier version wrote it: outputs by size, no checksum of splash.json."""
+    def legacy(st: dict) -> None:
+        st["outputs"] = {k: v["bytes"] for k, v in st["outputs"].items() if k != "statepoint.json"}
+        st.pop("splash")
+    _edit_json(run_dir / "status.json", legacy)
+
+
+def test_a_failed_re_analysis_keeps_the_splash_and_marks_the_run_damaged(finished, slow_sweep, reference):
+    victim = sorted((finished / "impacts").iterdir())[1]
+    _size_only_records(victim)  # a size-only record cannot see this edit: the re-analysis reads it
+    data = (victim / "dump.full").read_text()
+    (victim / "dump.full").write_text(data.replace("ITEM: ATOMS", "ITEM: ATOMZ", 1))
+    splash = (victim / "splash.json").read_bytes()
+    report = campaign("report", str(slow_sweep), "--workspace", str(finished), "--reanalyse-all")
+    assert report.returncode == 1 and "Traceback" not in report.stderr, report.stderr
+    assert f"could not re-analyse {victim.name}" in report.stderr and "left out of the tables" in report.stderr
+    assert (victim / "splash.json").read_bytes() == splash
+    assert victim.name not in set(pd.read_csv(finished / "tables" / "runs.csv").run_id)
+    status = campaign("status", str(slow_sweep), "--workspace", str(finished))
+    assert status.returncode == 1 and "re-analysis failed" in status.stdout
+    assert campaign("run", str(slow_sweep), "--workspace", str(finished)).returncode == 0
+    assert_as_uninterrupted(finished, reference)
+
+
+def test_legacy_size_only_records_are_still_checked_and_upgraded(finished, slow_sweep, reference):
+    victim = sorted((finished / "impacts").iterdir())[3]
+    _size_only_records(victim)
+    assert campaign("status", str(slow_sweep), "--workspace", str(finished)).returncode == 0
+    report = campaign("report", str(slow_sweep), "--workspace", str(finished))
+    assert report.returncode == 0, report.stderr
+    assert "sha256" in json.loads((victim / "status.json").read_text())["splash"]
+    assert_as_uninterrupted(finished, reference)
+
+
+@pytest.fixture
+def roomy_disk(tmp_path, reference_ws):
+    """A tmpfs that holds a finished slow-sweep workspace twice over, to be filled up by the test."""
+    mount = tmp_path / "disk"
+    mount.mkdir()
+    size_kb = 2 * sum(p.stat().st_size for p in reference_ws.rglob("*") if p.is_file()) // 1024 + 8192
+    ok = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size_kb}k", "tmpfs", str(mount)], capture_output=True)
+    if ok.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here ({ok.stderr.decode().strip()}); needs root")
+    yield mount
+    subprocess.run(["umount", "-l", str(mount)], capture_output=True)
+
+
+def _fill(mount: Path, leave_kb: int) -> None:
+    free_kb = shutil.disk_usage(mount).free // 1024
+    (mount / "filler").write_bytes(b"\0" * max(free_kb - leave_kb, 0) * 1024)
+
+
+def test_a_full_disk_during_report_keeps_every_splash_and_table(roomy_disk, reference_ws, slow_sweep):
+    ws = roomy_disk / "ws"
+    shutil.copytree(reference_ws, ws, symlinks=True)
+    ok = campaign("report", str(slow_sweep), "--workspace", str(ws), "--tables-only")
+    assert ok.returncode == 0, ok.stderr
+    before = {p.name: p.read_bytes() for p in (ws / "tables").iterdir()}
+    splashes = {p.parent.name: p.read_bytes() for p in ws.glob("impacts/*/splash.json")}
+    _fill(roomy_disk, leave_kb=40)
+    full = campaign("report", str(slow_sweep), "--workspace", str(ws), "--reanalyse-all")
+    assert full.returncode == 3 and "no space left" in full.stderr and "Traceback" not in full.stderr, full.stderr
+    assert {p.parent.name: p.read_bytes() for p in ws.glob("impacts/*/splash.json")} == splashes
+    assert {p.name: p.read_bytes() for p in (ws / "tables").iterdir()} == before
+    (roomy_disk / "filler").unlink()
+    assert campaign("status", str(slow_sweep), "--workspace", str(ws)).returncode == 0
+
+
+def test_symlinked_impacts_and_beds_folders_hold(tmp_path, slow_sweep, reference):
+    ws, storage = tmp_path / "ws", tmp_path / "elsewhere"
+    for name in ("impacts", "beds"):
+        (storage / name).mkdir(parents=True)
+    ws.mkdir()
+    (ws / "impacts").symlink_to(storage / "impacts")
+    (ws / "beds").symlink_to(storage / "beds")
+    result = campaign("run", str(slow_sweep), "--workspace", str(ws), "-j", "2")
+    assert result.returncode == 0, result.stderr
+    assert_as_uninterrupted(ws, reference)
+
+
+WRONG_KIND = {
+    "a file for tables/": (lambda ws: (shutil.rmtree(ws / "tables"), (ws / "tables").write_text("x")),
+                           "tables: a file stands where a folder must be"),
+    "a folder for sweep.json": (lambda ws: ((ws / "sweep.json").unlink(), (ws / "sweep.json").mkdir()),
+                                "sweep.json: a folder stands where a file must be"),
+    "a folder for .lock": (lambda ws: ((ws / ".lock").unlink(), (ws / ".lock").mkdir()),
+                           ".lock: a folder stands where a file must be"),
+}
+
+
+@pytest.mark.parametrize("wrong", list(WRONG_KIND), ids=list(WRONG_KIND))
+def test_a_wrong_kind_of_file_is_exit_3_naming_it(finished, slow_sweep, wrong):
+    make, needle = WRONG_KIND[wrong]
+    make(finished)
+    for command in ("run", "report"):
+        result = campaign(command, str(slow_sweep), "--workspace", str(finished))
+        if command == "report" and wrong == "a folder for sweep.json":
+            assert result.returncode == 0, result.stderr  # report does not write the sweep
+            continue
+        assert result.returncode == 3 and "Traceback" not in result.stderr, result.stderr
+        assert needle in result.stderr, result.stderr
+
+
+def test_a_folder_where_a_table_should_be_is_replaced_by_the_new_generation(finished, slow_sweep, reference):
+    (finished / "tables" / "runs.csv").unlink()
+    (finished / "tables" / "runs.csv").mkdir()
+    result = campaign("report", str(slow_sweep), "--workspace", str(finished), "--tables-only")
+    assert result.returncode == 0, result.stderr
+    assert_as_uninterrupted(finished, reference)
+
+
+def test_status_of_a_workspace_that_does_not_exist_is_exit_2(tmp_path, slow_sweep):
+    result = campaign("status", str(slow_sweep), "--workspace", str(tmp_path / "nowhere"))
+    assert result.returncode == 2 and "no workspace there" in result.stderr
+    assert not (tmp_path / "nowhere").exists()
+
+
+def test_missing_templates_are_refused_before_any_run(tmp_path, slow_sweep):
+    empty = tmp_path / "templates"
+    empty.mkdir()
+    result = campaign("run", str(slow_sweep), "--workspace", str(tmp_path / "ws"),
+                      env={**os.environ, "CAMPAIGN_TEMPLATES": str(empty)})
+    assert result.returncode == 3 and "deck template" in result.stderr and str(empty) in result.stderr
+    assert "Traceback" not in result.stderr and not (tmp_path / "ws").exists()

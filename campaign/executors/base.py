@@ -16,7 +16,8 @@ from typing import TYPE_CHECKING, Protocol, TextIO
 
 from ..derive import numerics_problems
 from ..errors import SpecError
-from ..runs import Run, is_done
+from ..integrity import is_done
+from ..runs import Run
 
 if TYPE_CHECKING:
     from ..plan import Plan

@@ -48,8 +48,9 @@ import yaml
 
 from ..binary import liggghts_path
 from ..errors import EXIT_ENVIRONMENT, EXIT_OK, EXIT_RUN_FAILED, EnvironmentProblem, UsageError, WorkspaceBusy
+from ..integrity import is_done
 from ..plan import Plan
-from ..runs import BedRun, Run, fail_preparation, fail_unrun, is_done
+from ..runs import BedRun, Run, fail_preparation, fail_unrun
 from ..workspace import DONE, FAILED, Workspace, atomic_write_json, atomic_write_text
 from .base import CampaignOutcome, hms, unfinished
 
@@ -378,7 +379,7 @@ def _find(plan: Plan, bed_id: str | None, impact_id: str | None) -> Run:
 def _refuse_without_bed(ws: Workspace, run: Run, err: TextIO) -> int | None:
     """Exit 1 (recording why, when the bed failed) if the bed this run needs is not done."""
     needed = run.needs
-    if needed is None or ws.is_done(needed.folder(ws)):
+    if needed is None or is_done(ws, needed):
         return None
     what = "impact" if run.kind == "impact" else "wet bed"
     state = _state_text(ws, needed.folder(ws))
