@@ -36,6 +36,14 @@ def _flatten(prefix: str, value: Any, out: dict[str, Any]) -> None:
         out[prefix] = value
 
 
+def point_columns(point: dict[str, Any]) -> dict[str, Any]:
+    """A point's settings as the section.field columns of a runs row; campaign/archive.py checks an
+    imported row against the columns its run's point gives, so the two must be made alike."""
+    out: dict[str, Any] = {}
+    _flatten("", point, out)
+    return out
+
+
 COST_COLUMNS = ["wall_time_s", "cpu_time_s", "peak_memory_mb"]
 """What a run cost, from its status.json (s, CPU s, MB): the convergence study's speed axis. With them
 `ran_on`, the machine's boot id (or "unrecorded" for runs older than that record): costs are compared
@@ -57,7 +65,7 @@ def run_row(statepoint: dict[str, Any], splash: dict[str, Any], status: dict[str
     for key, value in splash.items():
         if not isinstance(value, (list, dict)):
             row[key] = value
-    _flatten("", point, row)
+    row.update(point_columns(point))
     _flatten("analysis", splash.get("analysis", {}), row)  # the definitions the numbers were made with
     _flatten("derived", statepoint.get("numerics", {}), row)
     _flatten("shortcut", statepoint.get("shortcuts", {}), row)
