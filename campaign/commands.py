@@ -207,7 +207,7 @@ def cmd_converge(plan: Plan, root: Path, args: argparse.Namespace) -> int:
         if args.reference not in names:
             raise UsageError(f"--reference {args.reference} is not a rung (rungs: {', '.join(names)})")
         study = dataclasses.replace(study, faithful=args.reference)
-    imported = read_imports(args.imports or [])
+    imported = read_imports(args.imports or [], merged)
     if args.imports:
         _say_imported(imported, {r.id for r in merged.impacts}, args.imports)
     ws = Workspace(root)

@@ -4,20 +4,62 @@ seconds are compared only between runs of one machine."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 
 from analysis.convergence import convergence_table
+from analysis.tables import run_row
 from campaign.archive import LOCAL, read_imports, with_imports, without_imported
 from campaign.cli import main
 from campaign.converge import make_study
 from campaign.errors import UsageError
-from campaign.spec import load_sweep
+from campaign.spec import load_sweep, parse_sweep
 
 from .conftest import SWEEPS
 
 STUDY = SWEEPS / "convergence_faithful.yaml"
+
+
+def _ladder(sweep_dict: dict) -> dict:
+    """The smoke scene (2 and 4 m/s, dry and w = 0.03, one repeat) as a two-rung study: 8 impacts."""
+    sweep_dict["convergence"] = {"faithful": "fine", "rungs": [
+        {"name": "fine", "settings": {"numerics.timestep_fraction": 0.05}},
+        {"name": "coarse", "settings": {"numerics.timestep_fraction": 0.1}}]}
+    return sweep_dict
+
+
+@pytest.fixture
+def small_plan(sweep_dict):
+    return make_study(parse_sweep(_ladder(sweep_dict))).merged_plan()
+
+
+def _finished_row(run, e_r: float = 0.6, cpu_s: float = 10.0) -> dict:
+    """A row of one finished impact as analysis/tables.run_row makes it from the run's folder."""
+    statepoint = {"id": run.id, "case_id": run.case_id, "repeat": run.repeat, "bed_id": run.bed.id,
+                  "point": run.point, "shortcuts": {"geometry": "monolayer"}}
+    splash = {"e_r": e_r, "n_ej": 3, "v_ej_launch": 0.2, "energy_ratio": 5.0, "rebounded": True,
+              "analysis": run.point["analysis"]}
+    return run_row(statepoint, splash, {"cpu_time_s": cpu_s, "wall_time_s": cpu_s + 1, "boot_id": "boot-a"})
+
+
+def _written(tmp_path, rows: list[dict], name: str = "runs.csv"):
+    path = tmp_path / name
+    pd.DataFrame(rows).to_csv(path, index=False)
+    return path
+
+
+def _dry(plan, speed: float = 2.0):
+    return next(r for r in plan.impacts if r.moisture == 0 and r.incident_velocity == speed)
+
+
+def _refused(paths, plan) -> str:
+    with pytest.raises(UsageError) as refused:
+        read_imports(paths, plan)
+    return str(refused.value)
 
 
 def _archive_rows(study, rungs=("faithful", "dun2022"), cpu=None, ran_on="boot-a") -> pd.DataFrame:
@@ -34,28 +76,128 @@ def _archive_rows(study, rungs=("faithful", "dun2022"), cpu=None, ran_on="boot-a
         ran_on=ran_on, source=LOCAL)
 
 
-def test_a_missing_or_foreign_file_is_refused_with_its_name(tmp_path):
+def test_a_missing_or_foreign_file_is_refused_with_its_name(tmp_path, small_plan):
     with pytest.raises(UsageError, match=r"--import .*nope.csv: no such file"):
-        read_imports([tmp_path / "nope.csv"])
+        read_imports([tmp_path / "nope.csv"], small_plan)
     foreign = tmp_path / "foreign.csv"
     foreign.write_text("run_id,e_r\nabc,0.5\n")
     with pytest.raises(UsageError, match="lacks the column.*cpu_time_s, wall_time_s, incident_velocity, moisture"):
-        read_imports([foreign])
+        read_imports([foreign], small_plan)
 
 
-def test_the_first_file_wins_and_rows_are_labelled_with_where_they_came_from(tmp_path):
-    first, second = tmp_path / "first.csv", tmp_path / "second.csv"
-    row = {"run_id": "r1", "cpu_time_s": 1.0, "wall_time_s": 1.0, "incident_velocity": 1.0, "moisture": 0.0}
-    pd.DataFrame([{**row, "e_r": 0.1, "source": LOCAL}]).to_csv(first, index=False)
-    pd.DataFrame([{**row, "e_r": 0.9, "source": "older.csv"}, {**row, "run_id": "r2", "e_r": 0.5}]).to_csv(
-        second, index=False)
-    rows = read_imports([first, second]).set_index("run_id")
-    assert rows.loc["r1", "e_r"] == 0.1 and rows.loc["r1", "source"] == str(first)  # a local row gets its file
-    assert rows.loc["r2", "source"] == str(second) and rows.loc["r2", "ran_on"] == "unrecorded"
-    third = tmp_path / "third.csv"
-    pd.DataFrame([{**row, "run_id": "r3", "source": "older.csv", "ran_on": "boot-x"}]).to_csv(third, index=False)
-    carried = read_imports([third]).iloc[0]
+def test_rows_are_labelled_with_where_they_came_from(tmp_path, small_plan):
+    one, two, three = (_finished_row(r) for r in small_plan.impacts[:3])
+    first = _written(tmp_path, [{**one, "source": LOCAL}], "first.csv")
+    second = _written(tmp_path, [{k: v for k, v in two.items() if k != "ran_on"}], "second.csv")
+    third = _written(tmp_path, [{**three, "source": "older.csv", "ran_on": "boot-x"}], "third.csv")
+    rows = read_imports([first, second, third], small_plan).set_index("run_id")
+    assert rows.loc[one["run_id"], "source"] == str(first)  # a local row gets its file
+    assert rows.loc[two["run_id"], "source"] == str(second) and rows.loc[two["run_id"], "ran_on"] == "unrecorded"
+    carried = rows.loc[three["run_id"]]
     assert carried.source == "older.csv" and carried.ran_on == "boot-x"  # an earlier import keeps its origin
+
+
+def test_a_row_claiming_another_speed_under_a_real_id_is_refused(tmp_path, small_plan):
+    run = _dry(small_plan)
+    path = _written(tmp_path, [_finished_row(r) for r in small_plan.impacts[:2]]
+                    + [{**_finished_row(run), "incident_velocity": 9.0, "impact.incident_velocity_m_s": 9.0}])
+    message = _refused([path], small_plan)
+    assert (f"--import {path}, line 4, column incident_velocity: 9.0, but run {run.id} of this study has "
+            "incident_velocity 2.0") in message
+    assert f"--import {path}, line 4, column impact.incident_velocity_m_s: 9.0, but" in message
+
+
+def test_a_wet_row_under_a_dry_id_is_refused(tmp_path, small_plan):
+    run = _dry(small_plan)
+    wet = next(r for r in small_plan.impacts if r.moisture > 0)
+    forged = {**_finished_row(wet), "run_id": run.id, "case_id": run.case_id, "bed_id": run.bed.id}
+    message = _refused([_written(tmp_path, [forged])], small_plan)
+    assert f"line 2, column moisture: 0.03, but run {run.id} of this study has moisture 0.0" in message
+    assert "line 2, column liquid.moisture: 0.03" in message
+    # the dry point has no liquid properties: the row's must be empty
+    assert f"line 2, column liquid.surface_tension_n_m: 0.025, but run {run.id} of this study has no " \
+           "liquid.surface_tension_n_m (empty)" in message
+
+
+def test_a_row_of_the_other_rung_under_this_id_is_refused(tmp_path, small_plan):
+    fine, coarse = (next(r for r in small_plan.impacts if r.point["numerics"]["timestep_fraction"] == f)
+                    for f in (0.05, 0.1))
+    message = _refused([_written(tmp_path, [{**_finished_row(coarse), "run_id": fine.id}])], small_plan)
+    assert f"line 2, column numerics.timestep_fraction: 0.1, but run {fine.id} of this study has " \
+           "numerics.timestep_fraction 0.05" in message
+
+
+def test_an_empty_speed_is_refused(tmp_path, small_plan):
+    path = _written(tmp_path, [{**_finished_row(_dry(small_plan)), "incident_velocity": math.nan}])
+    assert f"--import {path}, line 2, column incident_velocity: empty, but run" in _refused([path], small_plan)
+
+
+@pytest.mark.parametrize("cpu_s, shown", [(math.inf, "inf"), (0.0, "0.0"), (-3.0, "-3.0"), ("fast", "'fast'")])
+def test_a_cost_that_is_not_a_finite_positive_number_is_refused(tmp_path, small_plan, cpu_s, shown):
+    rows = [_finished_row(r) for r in small_plan.impacts[:2]]
+    rows[1]["cpu_time_s"] = cpu_s
+    path = _written(tmp_path, rows)
+    message = _refused([path], small_plan)
+    assert f"--import {path}, line 3, column cpu_time_s: {shown}, but a cost is a finite number of seconds > 0" \
+        in message
+    assert "line 2" not in message  # the good row is not blamed for the text in its column
+
+
+@pytest.mark.parametrize("e_r, shown", [(math.inf, "inf"), ("high", "'high'")])
+def test_an_observable_that_is_not_a_finite_number_is_refused(tmp_path, small_plan, e_r, shown):
+    path = _written(tmp_path, [_finished_row(small_plan.impacts[0], e_r=e_r)])
+    assert f"--import {path}, line 2, column e_r: {shown}, but an observable is a finite number or empty" \
+        in _refused([path], small_plan)
+
+
+def test_a_row_without_any_observable_is_refused(tmp_path, small_plan):
+    bare = {k: v for k, v in _finished_row(small_plan.impacts[0]).items()
+            if k not in ("e_r", "n_ej", "v_ej_launch", "energy_ratio", "rebounded")}
+    path = _written(tmp_path, [_finished_row(small_plan.impacts[1]), bare])
+    assert f"--import {path}, line 3, columns e_r, n_ej, v_ej_launch and " in _refused([path], small_plan)
+    assert "no observable, but an imported row stands for a finished run" in _refused([path], small_plan)
+
+
+def test_a_row_not_in_the_study_is_ignored_unchecked(tmp_path, small_plan):
+    stranger = {**_finished_row(small_plan.impacts[0]), "run_id": "0123456789abcdef", "incident_velocity": 9.0,
+                "cpu_time_s": math.inf, "e_r": math.nan, "n_ej": math.nan, "v_ej_launch": math.nan,
+                "energy_ratio": math.nan, "rebounded": math.nan}
+    path = _written(tmp_path, [stranger, stranger | {"cpu_time_s": 3.0}, _finished_row(small_plan.impacts[1])])
+    rows = read_imports([path], small_plan)
+    assert set(rows.run_id) == {"0123456789abcdef", small_plan.impacts[1].id}  # counted, then left out
+
+
+def test_a_bad_row_stops_converge_before_anything_runs_and_every_problem_is_counted(tmp_path, sweep_dict, capsys):
+    sweep = tmp_path / "ladder.yaml"
+    sweep.write_text(yaml.safe_dump(_ladder(sweep_dict)))
+    plan = make_study(parse_sweep(_ladder(sweep_dict))).merged_plan()
+    path = _written(tmp_path, [{**_finished_row(r), "cpu_time_s": math.inf, "wall_time_s": -1.0}
+                               for r in plan.impacts])  # 16 problems
+    ws = tmp_path / "ws"
+    code = main(["converge", str(sweep), "--workspace", str(ws), "--import", str(path)])
+    err = capsys.readouterr().err
+    assert code == 2 and f"campaign: --import {path}, line 2, column cpu_time_s: inf, but a cost" in err
+    assert err.count("campaign: --import") == 10 and "campaign: ... and 6 more problems" in err
+    assert not (ws / "impacts").exists() and not (ws / "beds").exists()
+
+
+def test_the_rows_written_back_carry_the_plan_s_settings(tmp_path, sweep_dict, capsys):
+    sweep = tmp_path / "ladder.yaml"
+    sweep.write_text(yaml.safe_dump(_ladder(sweep_dict)))
+    plan = make_study(parse_sweep(_ladder(sweep_dict))).merged_plan()
+    rows = [_finished_row(r) for r in plan.impacts]
+    for row in rows:  # a float a hair off (within the tolerance), and an older file without a newer setting
+        row["incident_velocity"] *= 1 + 1e-12
+        del row["shortcuts.geometry"]
+    path = _written(tmp_path, rows)
+    ws = tmp_path / "ws"
+    code = main(["converge", str(sweep), "--workspace", str(ws), "--no-run", "--import", str(path)])
+    assert code == 0, capsys.readouterr().err
+    back = pd.read_csv(ws / "tables" / "convergence_runs.csv").drop_duplicates("run_id").set_index("run_id")
+    for run in plan.impacts:
+        assert back.loc[run.id, "incident_velocity"] == run.incident_velocity  # to the bit
+        assert back.loc[run.id, "shortcuts.geometry"] == run.point["shortcuts"]["geometry"]
+        assert back.loc[run.id, "case_id"] == run.case_id and back.loc[run.id, "bed_id"] == run.bed.id
 
 
 def test_a_local_run_wins_over_the_imported_row_of_its_id():
@@ -135,8 +277,9 @@ def test_the_committed_faithful_impacts_are_runs_of_the_shipped_study():
     """docs/results/convergence_faithful_runs.csv holds the faithful impacts of earlier sessions: a change
     that re-keys the study's runs (a default, a setting) would leave them unused, and rerun for hours."""
     archive = SWEEPS.parent / "docs" / "results" / "convergence_faithful_runs.csv"
-    rows = read_imports([archive])
-    members = make_study(load_sweep(STUDY)).membership()
+    study = make_study(load_sweep(STUDY))
+    rows = read_imports([archive], study.merged_plan())  # and every row agrees with the plan's run
+    members = study.membership()
     assert set(rows.run_id) <= set(members.run_id)
     faithful = set(members[members.rung == "faithful"].run_id)
     assert len(set(rows.run_id) & faithful) >= 4
