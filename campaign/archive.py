@@ -12,8 +12,8 @@ pool the pairs of every session; the speed-ups use only pairs whose two impacts 
 An imported row is then the only record of its run here, and a wrong one is never run again: it would
 pair a made-up result with a real one, and be written back for the next session. So before anything
 runs, each row of a run of the study must agree with the plan's run of its id (keys and settings), its
-costs must be finite and > 0 and its observables numbers; a file that breaks any of these is refused
-with every problem's line and column.
+costs must be finite and > 0, its observables numbers, and one run must have one result; a file that
+breaks any of these is refused with every problem's line and column.
 """
 
 from __future__ import annotations
@@ -41,6 +41,11 @@ without one is left out of that observable only)."""
 LOCAL = "workspace"
 """The `source` of rows finished in this workspace; an imported row's source is the file it came from."""
 
+MEMBERSHIP_COLUMNS = ("rung", "reference", "pair_key", "point_key", "settings")
+"""Columns the study's membership adds to a row (converge.Study.membership): they say which rung held
+the run when the file was written, not what the run is, so a run two rungs share is two rows that
+differ in them only; the study that imports the row names its own."""
+
 ID_COLUMNS = ("run_id", "case_id", "bed_id")
 """Read as text: an id of 16 hex digits that happen to be all decimal would otherwise become a number."""
 
@@ -54,7 +59,7 @@ MEASURED = tuple(c for c in ROW_OBSERVABLES if c != "bond_number")
 settings: analysis/tables.run_row writes it for any state point)."""
 
 RELATIVE_TOLERANCE = 1e-9
-"""How close an imported number must be to the plan's: a float written to CSV
+"""How close an imported number must be to the plan's (or to its duplicate's): a float written to CSV
 and read back is equal to far better, another setting differs by far more."""
 
 MAX_PROBLEMS_SHOWN = 10
@@ -65,13 +70,14 @@ def read_imports(paths: Iterable[str | Path], plan: Plan) -> pd.DataFrame:
 
     A row whose run id is an impact of the plan stands for that finished run, so it must be that run:
     its keys and settings those of the plan's run, its costs finite and > 0, its observables numbers
-    (and not all empty: the run would then never be run); the first file's row wins for a run id found
-    twice. Rows of other runs are kept unchecked: the study ignores them.
+    (and not all empty: the run would then never be run). A run found twice is kept once when the rows
+    agree and refused when they do not. Rows of other runs are kept unchecked: the study ignores them.
     Every problem is reported at once (a UsageError naming file, line and column); the rows returned
     carry the plan's keys and settings, so what the study writes back comes from the plan."""
     ours = {run.id: run for run in plan.impacts}
     files = [(Path(path), _read_table(Path(path))) for path in paths]
     problems = [p for path, frame in files for p in _row_problems(path, frame, ours)]
+    problems += list(_duplicate_problems(files, ours))
     if problems:
         raise UsageError(problems[:MAX_PROBLEMS_SHOWN] + (
             [f"... and {len(problems) - MAX_PROBLEMS_SHOWN} more problems in the imported rows"]
@@ -150,6 +156,29 @@ def _row_problems(path: Path, frame: pd.DataFrame, ours: dict[str, ImpactRun]) -
                    + ": no observable, but an imported row stands for a finished run (it is not run again)")
 
 
+def _duplicate_problems(files: list[tuple[Path, pd.DataFrame]], ours: dict[str, ImpactRun]) -> Iterator[str]:
+    """Rows of one run (in one file or in two) that differ in a column both files have; which of the two
+    results the run gave cannot be told, so both are refused. `source` and the membership columns are
+    where the row has been, not what the run gave."""
+    first: dict[str, tuple[Path, int, dict[str, Any], set[str]]] = {}
+    for path, frame in files:
+        columns = set(frame.columns) - {"source", *MEMBERSHIP_COLUMNS}
+        for index, row in enumerate(frame.to_dict("records")):
+            if row["run_id"] not in ours:
+                continue
+            if row["run_id"] not in first:
+                first[row["run_id"]] = (path, index, row, columns)
+                continue
+            path0, index0, row0, columns0 = first[row["run_id"]]
+            differ = [c for c in frame.columns if c in columns and c in columns0 and not _same(row[c], row0[c])]
+            if differ:
+                column = differ[0]
+                more = f" (and {len(differ) - 1} more columns)" if len(differ) > 1 else ""
+                yield (f"--import {path}, line {index + 2}, column {column}{more}: {_shown(row[column])}, but "
+                       f"--import {path0}, line {index0 + 2} has {_shown(row0[column])} for the same run "
+                       f"{row['run_id']} (two results for one run)")
+
+
 def _as_planned(frame: pd.DataFrame, ours: dict[str, ImpactRun]) -> pd.DataFrame:
     """The rows of the plan's runs with the plan's keys and settings (equal to the file's, once checked,
     and now also where an older file lacks a column): what the study writes back is the plan's."""
@@ -178,7 +207,7 @@ def _as_number(value: Any) -> float:
 
 
 def _same(a: Any, b: Any) -> bool:
-    """A cell agrees with the plan's value: both empty, numbers within RELATIVE_TOLERANCE, or the same text."""
+    """Two cells agree: both empty, numbers within RELATIVE_TOLERANCE, or the same text."""
     if _empty(a) or _empty(b):
         return _empty(a) and _empty(b)
     x, y = _as_number(a), _as_number(b)
@@ -204,7 +233,7 @@ def with_imports(local: pd.DataFrame, imported: pd.DataFrame | None) -> pd.DataF
     if extra.empty:
         return local
     # only the columns both know (a row from an older version lacks a newer column: it stays NaN)
-    extra = extra.drop(columns=["rung", "reference", "pair_key", "point_key", "settings"], errors="ignore")
+    extra = extra.drop(columns=list(MEMBERSHIP_COLUMNS), errors="ignore")
     return pd.concat([local, extra], ignore_index=True)
 
 

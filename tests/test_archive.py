@@ -158,6 +158,34 @@ def test_a_row_without_any_observable_is_refused(tmp_path, small_plan):
     assert "no observable, but an imported row stands for a finished run" in _refused([path], small_plan)
 
 
+def test_two_results_for_one_run_in_one_file_are_refused(tmp_path, small_plan):
+    run = small_plan.impacts[0]
+    path = _written(tmp_path, [_finished_row(run), _finished_row(small_plan.impacts[1]), _finished_row(run, e_r=0.7)])
+    assert (f"--import {path}, line 4, column e_r: 0.7, but --import {path}, line 2 has 0.6 for the same run "
+            f"{run.id}") in _refused([path], small_plan)
+
+
+def test_two_results_for_one_run_in_two_files_are_refused(tmp_path, small_plan):
+    run = small_plan.impacts[0]
+    first = _written(tmp_path, [_finished_row(run)], "first.csv")
+    second = _written(tmp_path, [_finished_row(run, e_r=0.7, cpu_s=20.0)], "second.csv")
+    message = _refused([first, second], small_plan)
+    assert f"--import {second}, line 2, column e_r (and 2 more columns): 0.7, but --import {first}, line 2" in message
+
+
+def test_identical_rows_of_one_run_are_taken_once(tmp_path, small_plan):
+    run = small_plan.impacts[0]
+    # other repeats and analysis definitions than the plan's change not what the run computed
+    row = {**_finished_row(run), "impact.repeats": 5, "analysis.crater_depth_diameters": 0.5}
+    # the second file holds the row as a later study wrote it back: another source, and the
+    # membership's columns of a rung that shares the run
+    again = {**row, "source": "first.csv", "rung": "coarse", "pair_key": "x"}
+    first = _written(tmp_path, [row, row], "first.csv")
+    second = _written(tmp_path, [again], "second.csv")
+    rows = read_imports([first, second], small_plan)
+    assert list(rows.run_id) == [run.id] and rows.source.iloc[0] == str(first)
+
+
 def test_a_row_not_in_the_study_is_ignored_unchecked(tmp_path, small_plan):
     stranger = {**_finished_row(small_plan.impacts[0]), "run_id": "0123456789abcdef", "incident_velocity": 9.0,
                 "cpu_time_s": math.inf, "e_r": math.nan, "n_ej": math.nan, "v_ej_launch": math.nan,
