@@ -34,7 +34,8 @@ if TYPE_CHECKING:
 
 TEMPLATE_DIR = Path(os.environ.get("CAMPAIGN_TEMPLATES", Path(__file__).resolve().parent.parent / "templates"))
 
-_ENUM = re.compile(r"^[a-z0-9][a-z0-9_/]*$")
+_ENUM = re.compile(r"[a-z0-9][a-z0-9_/]*")
+"""An enumeration-like word, matched whole (fullmatch: `match` with `$` lets a trailing newline through)."""
 SETTLE_CHUNK_S = 1.0e-3
 """Simulated time between two checks of the settling criterion, s."""
 
@@ -58,7 +59,7 @@ def deck_safe(context: Any, where: str = "context") -> None:
         for i, value in enumerate(context):
             deck_safe(value, f"{where}[{i}]")
     elif isinstance(context, str):
-        if not _ENUM.match(context):
+        if not _ENUM.fullmatch(context):
             raise ValueError(f"{where}: {context!r} is not allowed in a deck (numbers and enumerations only)")
 
 

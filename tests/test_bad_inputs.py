@@ -192,3 +192,14 @@ def test_mutated_shipped_sweeps_get_only_the_clear_error(tmp_path, target, value
     if isinstance(value, float) and math.isnan(value):
         data[section][field] = value
     _clear_or_accepted(yaml.safe_dump(data, allow_unicode=True), tmp_path)
+
+
+@pytest.mark.parametrize("word", ["easo\n", "easo\nshell rm -rf /", "easo\r"])
+def test_the_deck_guard_refuses_a_word_with_a_line_break(word):
+    """deck_safe is the last guard before a deck: an enumeration-like word must be matched whole, so a
+    trailing newline (which `match` with `$` accepts) cannot start a LIGGGHTS command of its own."""
+    from campaign.render import deck_safe
+
+    deck_safe({"model": "easo", "style": "hooke/stiffness"})
+    with pytest.raises(ValueError, match="numbers and enumerations only"):
+        deck_safe({"capillary": {"model": word}})

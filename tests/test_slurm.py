@@ -167,6 +167,10 @@ def test_submit_without_sbatch_says_how(tmp_path, monkeypatch, capsys):
     (["--slurm-time", "00:00:00"], "above zero"),
     (["--slurm-account", "geo lab"], "--slurm-account"),
     (["--slurm-cpus", "0"], "--slurm-cpus"),
+    # a trailing newline would end the #SBATCH line (a `$` with `match` lets it through)
+    (["--slurm-partition", "short\n"], "--slurm-partition"),
+    (["--slurm-time", "01:00:00\n"], "HH:MM:SS"),
+    (["--slurm-account", "geo\n"], "--slurm-account"),
 ])
 def test_bad_slurm_options_are_refused(tmp_path, capsys, args, message):
     ws = tmp_path / "ws"
@@ -183,6 +187,7 @@ def test_slurm_options_need_the_slurm_executor(tmp_path, capsys):
 def test_options_are_validated_in_the_library():
     assert SlurmOptions(partition="short,long", time="1-12:00:00", account="geo_1", cpus=2).problems() == []
     assert len(SlurmOptions(partition="", time="12:00", account="-x", cpus=True).problems()) == 4
+    assert len(SlurmOptions(partition="short\n", time="01:00:00\n", account="geo\n").problems()) == 3
 
 
 def test_workspace_path_is_quoted_or_refused(tmp_path, plan, capsys):

@@ -214,3 +214,15 @@ def test_extends_refusals_name_the_field(tmp_path, text, needle):
     with pytest.raises(SpecError) as err:
         read_sweep_file(_write(tmp_path / "v.yaml", text))
     assert needle in str(err.value) and "extends" in str(err.value)
+
+
+@pytest.mark.parametrize("name", ["smoke\n", "smoke\r", "smoke\n\n"])
+def test_a_name_with_a_trailing_newline_is_refused(sweep_dict, name):
+    """The name patterns must hold for the whole string: a `$` that also matched before a final newline
+    would let "smoke\\n" become a workspace folder (and a rung name a table row) holding a line break."""
+    sweep_dict["name"] = name
+    assert any(m.startswith("name: String should match pattern") for m in _errors(sweep_dict))
+    ladder = copy.deepcopy(sweep_dict)
+    ladder["name"] = "smoke"
+    ladder["convergence"] = {"faithful": "a", "rungs": [{"name": "a"}, {"name": name}]}
+    assert any(m.startswith("convergence.rungs.1.name: String should match pattern") for m in _errors(ladder))

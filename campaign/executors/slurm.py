@@ -59,9 +59,11 @@ ARRAYS = ("beds_dry", "beds_wet", "impacts")
 MAX_ARRAY_SIZE = 1001
 """SLURM's default MaxArraySize: array indices 0..1000."""
 
-_PARTITION = re.compile(r"^[A-Za-z0-9_.-]+(,[A-Za-z0-9_.-]+)*$")
-_ACCOUNT = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
-_TIME = re.compile(r"^(\d{1,2}-)?\d{1,3}:[0-5]\d:[0-5]\d$")
+_PARTITION = re.compile(r"[A-Za-z0-9_.-]+(,[A-Za-z0-9_.-]+)*")
+_ACCOUNT = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
+_TIME = re.compile(r"(\d{1,2}-)?\d{1,3}:[0-5]\d:[0-5]\d")
+"""The option patterns, used with fullmatch only: with `match`, a `$` also matches before a trailing
+newline, and "short\\n" would end a #SBATCH line and start another."""
 _UNSAFE_IN_SCRIPT_PATH = re.compile(r"[%\\\x00-\x1f\x7f]")
 """Characters a path may not hold in a #SBATCH line: % starts a SLURM filename pattern, sbatch reads
 backslash as an escape even inside quotes, control characters end the line."""
@@ -88,13 +90,13 @@ class SlurmOptions:
 
     def problems(self) -> list[str]:
         out = []
-        if self.partition is not None and not _PARTITION.match(self.partition):
+        if self.partition is not None and not _PARTITION.fullmatch(self.partition):
             out.append(f"--slurm-partition {self.partition!r}: a partition name is letters, digits, "
                        "'_', '.', '-' (several separated by commas)")
-        if self.time is not None and not (_TIME.match(self.time) and any(c not in "0:-" for c in self.time)):
+        if self.time is not None and not (_TIME.fullmatch(self.time) and any(c not in "0:-" for c in self.time)):
             out.append(f"--slurm-time {self.time!r}: give the time limit of one task as HH:MM:SS "
                        "(or D-HH:MM:SS), above zero")
-        if self.account is not None and not _ACCOUNT.match(self.account):
+        if self.account is not None and not _ACCOUNT.fullmatch(self.account):
             out.append(f"--slurm-account {self.account!r}: an account name is letters, digits, '_', '.', '-'")
         if isinstance(self.cpus, bool) or not isinstance(self.cpus, int) or not 1 <= self.cpus <= 1024:
             out.append(f"--slurm-cpus {self.cpus!r}: a whole number of CPUs per task, 1 to 1024")
