@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import re
 import signal
 import sys
 import threading
@@ -112,6 +113,34 @@ def _workspace(args: argparse.Namespace, sweep) -> Path:
     return args.workspace or Path("runs") / sweep.name
 
 
+_UNSHOWN = re.compile("[\x00-\x09\x0b-\x1f\x7f-\x9f\u2028\u2029\u202a-\u202e\u2066-\u2069]")
+"""What a message may not send to the terminal raw: the C0 and C1 control characters but the newline
+(ESC starts an ANSI sequence that recolours, moves the cursor or retitles the window; a carriage return
+overwrites the line it ends), the Unicode line separators, and the bidirectional overrides and isolates
+that reorder the text a reader sees."""
+
+
+_ESCAPES = {"\t": "\\t", "\r": "\\r"}
+
+
+def shown(text: str) -> str:
+    """A message as the terminal may print it: every character of _UNSHOWN escaped as Python writes it
+    (\\x1b, \\r, \\u202e), the rest (text, Unicode letters, the message's own line breaks) as it is. A
+    message quotes what the user gave (a sweep's key, a path, an option), which may hold any of them."""
+    return _UNSHOWN.sub(lambda m: _ESCAPES.get(m[0]) or (f"\\x{ord(m[0]):02x}" if ord(m[0]) < 0x100
+                                                      else f"\\u{ord(m[0]):04x}"), text)
+
+
+
+def _print_message(line: str, first: str, rest: str) -> None:
+    """One message to stderr, escaped; where it holds a line break (a key of the sweep may), the lines
+    after the first are indented under it, so a quoted line break cannot pose as a message of its own."""
+    head, *more = shown(line).split("\n")
+    print(first + head, file=sys.stderr)
+    for part in more:
+        print(rest + part, file=sys.stderr)
+
+
 def main(argv: list[str] | None = None) -> int:
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # `campaign plan ... | head` ends quietly
@@ -121,13 +150,17 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return _dispatch(args)
     except SpecError as exc:
-        print(f"campaign: {args.sweep}: the sweep cannot be run:", file=sys.stderr)
+        _print_message(f"{args.sweep}: the sweep cannot be run:", "campaign: ", "    ")
         for line in exc.messages:
-            print(f"  - {line}", file=sys.stderr)
+            _print_message(line, "  - ", "    ")
         return exc.exit_code
     except CampaignError as exc:
         for line in exc.messages:
-            print(f"campaign: {line}" if not line.startswith(" ") else line, file=sys.stderr)
+            indent = line[:len(line) - len(line.lstrip(" "))]
+            if indent:
+                _print_message(line[len(indent):], indent, indent + "  ")
+            else:
+                _print_message(line, "campaign: ", "    ")
         return exc.exit_code
     except KeyboardInterrupt:
         print("campaign: interrupted", file=sys.stderr)

@@ -203,3 +203,27 @@ def test_the_deck_guard_refuses_a_word_with_a_line_break(word):
     deck_safe({"model": "easo", "style": "hooke/stiffness"})
     with pytest.raises(ValueError, match="numbers and enumerations only"):
         deck_safe({"capillary": {"model": word}})
+
+
+def test_control_characters_in_a_message_are_shown_escaped(tmp_path, capsys):
+    """A key, a value and a path that hold an ANSI escape, a carriage return or a line break reach the
+    terminal escaped (the terminal would act on them raw); Unicode letters and the layout stay."""
+    import unicodedata
+
+    data = read_yaml(mutate(**{"grains.col\x1b[31mour\r": 1, "grains.d\u00e9j\u00e0\nvu": 2,
+                               "impact.incident_velocity_m_s": "fast\x1b[2J\rX"}))
+    folder = tmp_path / "odd\x1b]0;title\x07\r"
+    folder.mkdir()
+    path = folder / "sweep.yaml"
+    path.write_text(yaml.safe_dump(data, allow_unicode=True))
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err
+    raw = sorted({c for c in err if unicodedata.category(c) == "Cc" and c != "\n"})
+    assert raw == [], raw
+    assert "grains.col\\x1b[31mour\\r: unknown setting" in err
+    assert "odd\\x1b]0;title\\x07\\r" in err and "got 'fast\\x1b[2J\\rX'" in err
+    assert "d\u00e9j\u00e0" in err  # Unicode letters as they are
+    # a line break inside a message stays one, but its continuation cannot start a line of its own
+    lines = err.splitlines()
+    assert lines[0].startswith("campaign: ") and all(line.startswith(("campaign: ", "  - ", "    ")) for line in lines)
+    assert any(line.startswith("    vu: unknown setting") for line in lines)
