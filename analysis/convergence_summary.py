@@ -38,6 +38,16 @@ def _cost(seconds: float) -> str:
     return f"{seconds:.0f}" if seconds >= 100 else f"{seconds:.3g}"
 
 
+def speedup_text(ratio: float) -> str:
+    """A speed-up as the table shows it: two significant figures below 10 (1.4x, 0.60x: a rung 43% faster
+    is not "1x", nor is a slower one), whole numbers from 10 (320x: a third digit would claim a precision
+    the CPU times of shared machines do not have)."""
+    if not math.isfinite(ratio) or ratio <= 0:
+        return f"{ratio:.0f}x"
+    two = f"{ratio:#.2g}"
+    return two + "x" if float(two) < 10 else f"{ratio:.0f}x"  # 9.96 rounds to "10.", shown as 10x
+
+
 def _number(x: float) -> str:
     if x == 0 or 0.01 <= abs(x) < 1000:
         return f"{x:.3g}"
@@ -122,7 +132,7 @@ def headline_table(table: pd.DataFrame, order: list[str],
                           for o, (_, u) in observables.items()]
             else:
                 cells = [f"{rung} (n = {n_group})" if pooled_of_several else rung, _cost(first.cpu_s_per_impact),
-                         f"{first.speedup_cpu:.0f}x"]
+                         speedup_text(first.speedup_cpu)]
                 cells += [difference_cell(by_obs[o], n_group, tiny[o]) if o in by_obs else ""
                           for o in observables]
                 if not pooled_of_several:

@@ -8,12 +8,12 @@ import pandas as pd
 import pytest
 
 from analysis.convergence import convergence_table
-from analysis.convergence_summary import headline_table
+from analysis.convergence_summary import headline_table, speedup_text
 from scripts.splice_block import main as splice_main
 from scripts.splice_block import splice
 
 
-def _study():
+def _study(cut_cpu_s: float = 10.0):
     """Ten dry and ten wet pairs: 'cut' leaves e_r alone but for noise (within), N_ej by +30% dry only (biased),
     costs a tenth; dry tension is ~1e-9 N against ~1e-3 N wet; two wet pairs ran on another machine."""
     rng = np.random.default_rng(3)
@@ -31,7 +31,7 @@ def _study():
     cut = pd.DataFrame({**common, "rung": "cut", "reference": "faithful",
                         "e_r": e_r + rng.normal(0, 0.01, n),
                         "n_ej": n_ej * np.where(w > 0, 1.0, 1.3) + rng.normal(0, 0.01, n),
-                        "tension_near_crater_n": tension * 1.5, "energy_ratio": ratio, "cpu_time_s": 10.0, "wall_time_s": 10.0,
+                        "tension_near_crater_n": tension * 1.5, "energy_ratio": ratio, "cpu_time_s": cut_cpu_s, "wall_time_s": 10.0,
                         "ran_on": ["m1"] * 18 + ["m2"] * 2})
     return convergence_table(pd.concat([ref, cut], ignore_index=True),
                              observables=["e_r", "n_ej", "energy_ratio", "tension_near_crater_n"])
@@ -66,6 +66,21 @@ def test_the_headline_shows_the_studys_numbers_with_its_verdicts():
     assert ref_dry[4] == f"{dry.loc['e_r'].reference_mean:.3g}"
     assert "8 of 10 pairs, 100 against 10 CPU s" in md  # the wet pairs that ran on one machine
     assert "within the criterion" in md and "10%" in md
+
+
+@pytest.mark.parametrize("cut_cpu_s, shown", [(70.0, "1.4x"), (100 / 0.6, "0.60x"), (100 / 9.96, "10x"),
+                                               (100 / 320.4, "320x"), (100 / 512.2, "512x")])
+def test_a_speed_up_is_shown_honestly_below_ten_and_whole_from_ten(cut_cpu_s, shown):
+    """A rung 1.43 times as fast is not "1x", nor is a slower one (0.6x): two significant figures below 10;
+    from 10 on whole numbers, as the README's 320x and 512x."""
+    cells = _cells(headline_table(_study(cut_cpu_s), ["faithful", "cut"]))
+    assert cells[("0", "cut")][3] == shown and cells[("0.03", "cut")][3] == shown
+    assert cells[("0", "faithful")][3] == "1"  # the reference itself
+
+
+def test_speed_up_text():
+    assert [speedup_text(x) for x in (1.43, 0.6, 1.0, 9.94, 9.96, 10.0, 10.4, 99.6, 410.0)] == \
+        ["1.4x", "0.60x", "1.0x", "9.9x", "10x", "10x", "10x", "100x", "410x"]
 
 
 def test_a_reference_mean_near_zero_is_not_turned_into_a_percentage():
