@@ -12,11 +12,16 @@ SpecError before anything else happens:
 `extends: other.yaml` (a path relative to the file) starts from another sweep and changes only what
 the file gives: a section's keys replace the base's one by one, a list replaces a list. A variant of
 the paper's campaign (the disks regime, a Bond-number scan) then says only how it differs, and a
-correction to the base reaches every variant.
+correction to the base reaches every variant. The chain stays inside the folder of the sweep file the
+command was given (its subfolders included, symbolic links resolved): an absolute path or one that
+leaves that folder is refused, so a sweep file handed to someone cannot make the tool read their other
+files. And an error in a file the chain reads is told by its line, column and kind only, never by
+quoting the file: only the user's own top-level file is quoted.
 """
 
 from __future__ import annotations
 
+import errno
 import re
 from pathlib import Path
 from typing import Any
@@ -38,7 +43,10 @@ MAX_EXTENDS = 5
 
 
 class _SweepLoader(yaml.SafeLoader):
-    """YAML 1.2 numbers; duplicate keys and leading-zero integers refused."""
+    """YAML 1.2 numbers; duplicate keys and leading-zero integers refused. With `quote` false (a file
+    an `extends:` chain reads) a refusal names the line and column, never the file's text."""
+
+    quote = True
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
         seen: dict[Any, int] = {}
@@ -46,6 +54,9 @@ class _SweepLoader(yaml.SafeLoader):
             key = self.construct_object(key_node, deep=True)
             line = key_node.start_mark.line + 1
             if key in seen:
+                if not self.quote:
+                    raise SpecError(f"line {line}, column {key_node.start_mark.column + 1}: a key is given twice "
+                                    f"in one mapping (first at line {seen[key]}); remove one of them")
                 raise SpecError(f"line {line}: the key {_short(key)} is given twice (first at line {seen[key]}); "
                                 "YAML would keep the last one silently; remove one of them")
             seen[key] = line
@@ -54,6 +65,9 @@ class _SweepLoader(yaml.SafeLoader):
     def construct_yaml_int(self, node: yaml.ScalarNode) -> int:
         text = str(node.value).replace("_", "")
         if re.fullmatch(r"[-+]?0[0-9]+", text):
+            if not self.quote:
+                raise SpecError(f"line {node.start_mark.line + 1}, column {node.start_mark.column + 1}: an integer "
+                                "with a leading zero, which YAML 1.1 reads as octal; write it without")
             raise SpecError(f"line {node.start_mark.line + 1}: {node.value!s} is an integer with a leading zero, "
                             f"which YAML 1.1 reads as octal; write {int(text, 10)} (or what you meant) without it")
         return super().construct_yaml_int(node)
@@ -91,9 +105,11 @@ def _check_size(node: yaml.Node, budget: list[int], depth: int = 0) -> None:
         _check_size(child, budget, depth + 1)
 
 
-def read_yaml(text: str) -> Any:
-    """Parse sweep YAML under the rules of this module (SpecError for what they refuse)."""
+def read_yaml(text: str, quote: bool = True) -> Any:
+    """Parse sweep YAML under the rules of this module (SpecError for what they refuse); `quote` false:
+    the refusals do not quote the text."""
     loader = _SweepLoader(text)
+    loader.quote = quote
     try:
         node = loader.get_single_node()
         if node is None:
@@ -125,21 +141,34 @@ def merge_sections(base: Any, changes: Any) -> Any:
     return merged
 
 
-def read_sweep_file(path: str | Path, _chain: tuple[Path, ...] = ()) -> Any:
-    """The sweep file's data, `extends:` resolved, every refusal a SpecError naming the file."""
+def read_sweep_file(path: str | Path, _chain: tuple[Path, ...] = (), _root: Path | None = None) -> Any:
+    """The sweep file's data, `extends:` resolved, every refusal a SpecError naming the file.
+
+    `_root` is the folder of the file the chain starts from (the one the command was given): every file
+    the chain reads must lie inside it once symbolic links are resolved."""
     path = Path(path)
-    data = _read_one(path)
+    top = _root is None
+    data = _read_one(path, quote=top)
     if not isinstance(data, dict) or "extends" not in data:
         return data
+    if top:
+        _root = _resolved(path.absolute().parent, path, "the folder of the sweep file")
     base_name = data.pop("extends")
     if not isinstance(base_name, str) or not base_name.strip():
+        shown = _short(base_name) if top else f"a {type(base_name).__name__}"
         raise SpecError(f"{path}: extends: must be the path of another sweep file (relative to this one), "
-                        f"not {_short(base_name)}")
+                        f"not {shown}")
     if "name" not in data:
         raise SpecError(f"{path}: a sweep with extends: needs its own name: (with the base's it would share "
                         f"the base's workspace runs/<name>/)")
-    base = (path.parent / base_name).resolve()
-    chain = _chain + (path.resolve(),)
+    if "\x00" in base_name or Path(base_name).is_absolute():
+        raise SpecError(f"{path}: extends: {_short(base_name)} is not a relative path; give the base's path "
+                        f"relative to this file, inside {_root}")
+    base = _resolved(path.parent / base_name, path, f"extends: {base_name}")
+    if not base.is_relative_to(_root):
+        raise SpecError(f"{path}: extends: {base_name} leads out of the sweep's folder (to {base}); a sweep "
+                        f"extends only files inside {_root}, the folder of the sweep file given")
+    chain = _chain + (_resolved(path, path, "the sweep file"),)
     if base in chain:
         raise SpecError(f"{path}: extends: {base_name} leads back to a file already in the chain "
                         f"({' -> '.join(p.name for p in chain + (base,))})")
@@ -147,10 +176,32 @@ def read_sweep_file(path: str | Path, _chain: tuple[Path, ...] = ()) -> Any:
         raise SpecError(f"{path}: extends: more than {MAX_EXTENDS} files in the chain")
     if not base.is_file():
         raise SpecError(f"{path}: extends: {base_name} is not a file (looked for {base})")
-    return merge_sections(read_sweep_file(base, chain), data)
+    inherited = read_sweep_file(base, chain, _root)
+    if not isinstance(inherited, dict):
+        raise SpecError(f"{path}: extends: {base_name} is not a sweep file (its top level is not a mapping of "
+                        "settings)")
+    return merge_sections(inherited, data)
 
 
-def _read_one(path: Path) -> Any:
+def _resolved(path: Path, source: Path, what: str) -> Path:
+    """`path` with every symbolic link resolved; a link that leads back to itself (directly or through
+    others) is a SpecError naming `what`, not the RuntimeError or OSError pathlib raises."""
+    try:
+        return path.resolve(strict=True)
+    except (FileNotFoundError, NotADirectoryError):
+        return path.resolve()  # nothing there: refused by the caller as not a file
+    except RuntimeError:  # Python < 3.13 on a loop
+        pass
+    except OSError as exc:
+        if exc.errno != errno.ELOOP:
+            raise SpecError(f"{source}: {what} cannot be read ({exc.strerror})") from None
+    raise SpecError(f"{source}: {what} is a symbolic link that leads back to itself (a loop of links); "
+                    "point it at a sweep file")
+
+
+def _read_one(path: Path, quote: bool = True) -> Any:
+    """One file's data under the rules of this module; `quote` false (a file an `extends:` chain reads):
+    an error gives the line, column and kind of the problem, never the file's text."""
     try:
         if path.stat().st_size > MAX_FILE_BYTES:
             raise SpecError(f"{path}: {path.stat().st_size} bytes; a sweep file is a few kilobytes (at most "
@@ -159,10 +210,39 @@ def _read_one(path: Path) -> Any:
     except OSError as exc:
         raise SpecError(f"{path}: cannot read the sweep file ({exc.strerror})") from None
     try:
-        return read_yaml(decode(raw, str(path)))
+        return read_yaml(decode(raw, str(path)), quote=quote)
     except SpecError as exc:
         raise SpecError([m if m.startswith(str(path)) else f"{path}: {m}" for m in exc.messages]) from None
     except yaml.YAMLError as exc:
+        if not quote:
+            raise SpecError(f"{path}: not valid YAML: {_unquoted(exc)}") from None
         raise SpecError(f"{path}: not valid YAML: {_short(str(exc), 400)}") from None
     except RecursionError:
         raise SpecError(f"{path}: the file nests too deeply to read") from None
+
+
+def _unquoted(exc: yaml.YAMLError) -> str:
+    """Where a YAML error is and what kind it is, without a character of the file: PyYAML's own message
+    quotes the offending line (and an alias's name, a character, a tag) from the text."""
+    if isinstance(exc, yaml.reader.ReaderError):
+        return f"byte {exc.position}: a character YAML does not accept ({exc.reason})"
+    if not isinstance(exc, yaml.MarkedYAMLError):
+        return "the parser stopped"
+    mark = exc.problem_mark or exc.context_mark
+    where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "somewhere"
+    kind = "; ".join(_without_text(part) for part in (exc.context, exc.problem) if part)
+    return f"{where}: {kind or 'the parser stopped'}"
+
+
+_TEXT_IN_QUOTES = re.compile(r"'[^']*'|\"[^\"]*\"")
+
+
+def _without_text(message: str) -> str:
+    """A PyYAML message with every quoted part that may come from the file replaced by '...'. Kept: the
+    grammar a parser error says it expected ("expected ',' or ']', but ..."), and token names
+    ('<stream end>', '?'); what it found instead may be the file's own text (an alias's name, a character)."""
+    grammar, found = "", message
+    if message.startswith("expected ") and ", but " in message:
+        grammar, found = message.split(", but ", 1)
+        grammar += ", but "
+    return grammar + _TEXT_IN_QUOTES.sub(lambda m: m[0] if re.fullmatch(r"'(<[a-z ]+>|[-?:,\[\]{}])'", m[0]) else "'...'", found)

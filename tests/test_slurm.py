@@ -287,8 +287,9 @@ def test_run_one_settles_the_dry_bed_then_an_impact_on_it(tmp_path, plan):
 # ---------------------------------------------------------------------- extends: and convergence studies
 
 def test_a_sweep_that_extends_another_is_snapshotted_whole(tmp_path, capsys):
+    (tmp_path / "smoke.yaml").write_text(SMOKE.read_text())  # extends: stays inside the sweep's folder
     child = tmp_path / "child.yaml"
-    child.write_text(f"extends: {SMOKE}\nname: smoke_child\nimpact:\n  repeats: 1\n")
+    child.write_text("extends: smoke.yaml\nname: smoke_child\nimpact:\n  repeats: 1\n")
     ws = tmp_path / "ws"
     assert main(["run", str(child), "--workspace", str(ws), "--executor", "slurm"]) == 0, capsys.readouterr().err
     snapshot = ws / "slurm" / "sweep.yaml"

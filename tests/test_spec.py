@@ -226,3 +226,90 @@ def test_a_name_with_a_trailing_newline_is_refused(sweep_dict, name):
     ladder["name"] = "smoke"
     ladder["convergence"] = {"faithful": "a", "rungs": [{"name": "a"}, {"name": name}]}
     assert any(m.startswith("convergence.rungs.1.name: String should match pattern") for m in _errors(ladder))
+
+
+def test_extends_into_a_loop_of_symbolic_links_is_a_clear_error(tmp_path):
+    """A file that is a link to itself, or two links to each other: pathlib raises RuntimeError (OSError
+    from 3.13) on resolving them, which reached the user as a traceback."""
+    from campaign.sweepfile import read_sweep_file
+
+    (tmp_path / "self.yaml").symlink_to("self.yaml")
+    (tmp_path / "a.yaml").symlink_to("b.yaml")
+    (tmp_path / "b.yaml").symlink_to("a.yaml")
+    for target in ("self.yaml", "a.yaml"):
+        variant = _write(tmp_path / "v.yaml", f"extends: {target}\nname: v\n")
+        with pytest.raises(SpecError) as err:
+            read_sweep_file(variant)
+        assert f"extends: {target} is a symbolic link that leads back to itself" in str(err.value)
+
+
+@pytest.mark.parametrize("target, needle", [
+    ("/etc/hostname", "is not a relative path"),
+    ("{outside}", "is not a relative path"),
+    ("../outside/base.yaml", "leads out of the sweep's folder"),
+    ("sub/../../outside/base.yaml", "leads out of the sweep's folder"),
+    ("link.yaml", "leads out of the sweep's folder"),  # a link inside the folder to a file outside it
+    ("inner/deeper.yaml", "leads out of the sweep's folder"),  # a base of the chain extending out of it
+])
+def test_extends_stays_inside_the_folder_of_the_sweep_file_given(tmp_path, target, needle):
+    """The docs say "relative to this one": an absolute path, or one that leaves the folder of the sweep
+    file on the command line (symbolic links resolved), would let a sweep file read any file of the user
+    (and, run as root, /etc/shadow) into its error messages."""
+    from campaign.sweepfile import read_sweep_file
+
+    outside = tmp_path / "outside" / "base.yaml"
+    outside.parent.mkdir()
+    _write(outside, (SWEEPS / "smoke.yaml").read_text())
+    home = tmp_path / "home"
+    (home / "inner").mkdir(parents=True)
+    (home / "link.yaml").symlink_to(outside)
+    _write(home / "inner" / "deeper.yaml", "extends: ../../outside/base.yaml\nname: deeper\n")
+    variant = _write(home / "v.yaml", f"extends: {target.format(outside=outside)}\nname: v\n")
+    with pytest.raises(SpecError) as err:
+        read_sweep_file(variant)
+    assert needle in str(err.value) and "extends" in str(err.value)
+
+
+def test_extends_inside_the_folder_and_its_subfolders_still_works(tmp_path):
+    from campaign.sweepfile import read_sweep_file
+
+    (tmp_path / "bases").mkdir()
+    _write(tmp_path / "bases" / "smoke.yaml", (SWEEPS / "smoke.yaml").read_text())
+    _write(tmp_path / "bases" / "mid.yaml", "extends: ../bases/./smoke.yaml\nname: mid\n")
+    data = read_sweep_file(_write(tmp_path / "v.yaml", "extends: bases/mid.yaml\nname: v\n"))
+    assert data["name"] == "v" and data["grains"]["count"] == 120
+    parse_sweep(data)
+
+
+SECRET = "hunter2-do-not-print"
+
+
+@pytest.mark.parametrize("base_text, kind", [
+    (f"name: [{SECRET}\n", "line 2, column 1"),  # the YAML error's snippet quoted the line
+    (f"{SECRET}: 1\n{SECRET}: 2\n", "line 2, column 1: a key is given twice"),
+    (f"a: *{SECRET}\n", "line 1, column 4: found undefined alias"),
+    (f"a: \"\\q{SECRET}\"\n", "line 1, column 6"),
+    (f"a: !{SECRET} x\n", "line 1, column 4"),
+    (f"a: 0{123}\nb: {SECRET}\n", "line 1, column 4: an integer with a leading zero"),
+    (f"\t{SECRET}: 1\n", "line 1, column 1"),
+    (f"a: {SECRET}\x07\n", "a character YAML does not accept"),
+    (f"- {SECRET}\n", "is not a sweep file"),
+])
+def test_an_extended_files_content_is_never_quoted_in_an_error(tmp_path, base_text, kind):
+    """Only the user's own top-level file is quoted: of a file the chain reads, an error gives the line,
+    the column and the kind of problem (PyYAML's message quoted the file line by line)."""
+    from campaign.sweepfile import read_sweep_file
+
+    _write(tmp_path / "base.yaml", base_text)
+    with pytest.raises(SpecError) as err:
+        read_sweep_file(_write(tmp_path / "v.yaml", "extends: base.yaml\nname: v\n"))
+    text = str(err.value)
+    assert SECRET not in text and kind in text and "base.yaml" in text, text
+
+
+def test_the_users_own_file_is_still_quoted(tmp_path):
+    from campaign.sweepfile import read_sweep_file
+
+    with pytest.raises(SpecError) as err:
+        read_sweep_file(_write(tmp_path / "v.yaml", f"name: [{SECRET}\n"))
+    assert SECRET in str(err.value) and "not valid YAML" in str(err.value)
