@@ -2,7 +2,8 @@
 
 They are derived, not hashed: the run id sees the settings, the run record sees these as well, so a
 reader can check which E and time step a run really used. `numerics_problems` is the pre-flight check
-that refuses a time step above the stable limit before anything runs.
+that refuses a time step above the stable limit before anything runs, and a step count (of a run, a
+dump interval) that LIGGGHTS cannot take; `bed_step_problems` checks the bed decks' step counts.
 """
 
 from __future__ import annotations
@@ -13,6 +14,19 @@ from typing import Any
 
 from . import physics
 from .bedgen import loose_packing_height_m
+
+MAX_RUN_STEPS = 2**31 - 1
+"""The most steps LIGGGHTS 3.8.0 takes in one number of steps. `run N` refuses N > MAXSMALLINT and
+`run N upto` a gap N - step > MAXSMALLINT ("Invalid run command N value", src/run.cpp), MAXSMALLINT
+being INT_MAX = 2^31 - 1 in every build (src/lmptype.h); a dump's or thermo's interval and a `variable
+loop` count are C ints read by Force::inumeric with atoi (src/force.cpp, output.cpp, variable.cpp), so
+a larger one is silently wrong rather than refused. Every such number a deck holds is checked against
+this before anything runs."""
+
+MAX_DECK_STEP = 2**63 - 1
+"""The largest step a deck's step counter may reach: MAXBIGINT, INT64_MAX ("Too many timesteps",
+src/run.cpp). A bed deck never resets its counter, so its runs add up: up to settle_max_time_s of
+checks in each of its cooling loops."""
 
 
 @dataclass(frozen=True)
@@ -235,11 +249,117 @@ def _geometry_problems(point: dict[str, Any]) -> list[str]:
     if b["cooling_time_s"] < 20 * num.timestep_s:
         problems.append(f"bed.cooling_time_s: {b['cooling_time_s']:g} s is under 20 time steps "
                         f"({20 * num.timestep_s:.3g} s): the explicit drag would overshoot")
+    problems += _impact_step_problems(point, num)
     return problems
 
 
 def steps_for(duration_s: float, timestep_s: float) -> int:
     return max(1, math.ceil(duration_s / timestep_s - 1e-9))
+
+
+def impact_steps(t_end_s: float, full_every: int, timestep_s: float) -> int:
+    """The impact's last step: whole full-dump intervals (full_every steps), so the last snapshot is
+    t_end (or just after it)."""
+    return full_every * math.ceil(steps_for(t_end_s, timestep_s) / full_every)
+
+
+def _count(n: float) -> str:
+    return f"{n:.0f}" if n < 1e15 else f"{n:.3g}"
+
+
+def _too_many(field: str, what: str, steps: float, limit: int = MAX_RUN_STEPS) -> str | None:
+    """The message for a step count (a float: it may be past any int, or inf) above LIGGGHTS' limit."""
+    if steps <= limit:
+        return None
+    source = ("INT_MAX, the largest number of steps LIGGGHTS 3.8.0 takes in `run`, a dump interval or a "
+              "loop count (src/run.cpp, src/lmptype.h)" if limit == MAX_RUN_STEPS else
+              "INT64_MAX, the largest step LIGGGHTS 3.8.0 counts to (MAXBIGINT, src/run.cpp)")
+    return f"{field}: {what} is {_count(steps)} time steps, more than {limit} ({source})"
+
+
+def _impact_step_problems(point: dict[str, Any], num: DerivedNumerics) -> list[str]:
+    """The impact deck's step counts: its `run ... upto` (t_end in whole full-dump intervals) and the
+    intervals of its dumps and thermo output."""
+    imp, out = point["impact"], point["output"]
+    dt = num.timestep_s
+    problems = []
+    for name in ("full_dump_interval_s", "motion_dump_interval_s", "pair_dump_interval_s"):
+        interval = out.get(name)
+        if interval is not None and (line := _too_many(f"output.{name}", f"{interval:g} s at the time step "
+                                                       f"{dt:.3g} s", interval / dt)):
+            problems.append(line + "; dump more often")
+    steps = imp["t_end_s"] / dt
+    if not problems and steps <= 2 * MAX_RUN_STEPS:  # then the whole intervals can be counted exactly
+        steps = impact_steps(imp["t_end_s"], steps_for(out["full_dump_interval_s"], dt), dt)
+    if line := _too_many("impact.t_end_s", f"{imp['t_end_s']:g} s at the time step {dt:.3g} s", steps):
+        problems.append(line + "; shorten t_end_s or take a larger time step (numerics)")
+    return problems
+
+
+SETTLE_CHUNK_S = 1.0e-3
+"""Simulated time between two checks of the settling criterion, s."""
+
+STIFFNESS_STAGE_FACTOR = 10.0
+"""Largest rise of E in one relaxation stage: the overlaps of a bed at rest under gravity hold elastic
+energy that a sudden stiffening releases as motion (straight from 5e6 to 70e9 Pa, a bed's surface rose
+0.7 mm); in steps of x10 each release is small and the drag takes it out."""
+
+
+def stiffness_stages_pa(from_pa: float, to_pa: float) -> list[float]:
+    """The intermediate stiffnesses from a parent bed's E to this bed's, geometric, each step <= x10."""
+    if to_pa <= from_pa:
+        return []
+    n = math.ceil(math.log(to_pa / from_pa) / math.log(STIFFNESS_STAGE_FACTOR) - 1e-9)
+    return [from_pa * (to_pa / from_pa) ** (k / n) for k in range(1, n)]
+
+
+def stage_timesteps(point: dict[str, Any], num: DerivedNumerics, parent_youngs_pa: float) -> list[tuple[float, float]]:
+    """(E, time step) of each stiffness stage a bed relaxed from a parent at parent_youngs_pa goes through."""
+    return [(youngs, num.timestep_fraction * smallest_contact_time_s(point, youngs))
+            for youngs in stiffness_stages_pa(parent_youngs_pa, num.youngs_modulus_pa)]
+
+
+def drop_time_s(point: dict[str, Any]) -> float:
+    """The free drop's duration: bed.drop_time_factor free-fall times of the loose packing's top. The
+    falling column's collisions delay its top rows, so the drop must outlast one free fall of the top
+    from rest; grains still in flight when the cooling drag starts sink at their terminal velocity g*tau."""
+    return point["bed"]["drop_time_factor"] * math.sqrt(2.0 * loose_packing_height_m(point) / physics.G_M_S2)
+
+
+def bed_step_problems(point: dict[str, Any], relaxed: bool, parent_youngs_pa: float | None = None) -> list[str]:
+    """The bed deck's step counts against what LIGGGHTS takes (render.bed_context writes them): the free
+    drop's `run` (a dropped bed), and in each cooling loop (the stiffness stages of a bed relaxed from a
+    parent at parent_youngs_pa, the cooling, the quiet check) the `run` between two checks and the
+    `variable loop` count of checks within bed.settle_max_time_s; and what they add up to on the deck's
+    step counter. Empty when a point's grains have no size range (numerics_problems says so)."""
+    if diameter_range_m(point["grains"])[0] <= 0:
+        return []
+    b = point["bed"]
+    num = derive_numerics(point, relaxed=relaxed)
+    field = "relax_cooling_time_s" if relaxed else "cooling_time_s"
+    cooling = b[field]
+    loops = [(num.timestep_s, min(SETTLE_CHUNK_S, cooling))] * 2
+    if relaxed and parent_youngs_pa is not None:
+        loops = [(dt, cooling) for _, dt in stage_timesteps(point, num, parent_youngs_pa)] + loops
+    problems: list[str | None] = []
+    total = 0.0
+    if not relaxed:
+        drop = drop_time_s(point)
+        total = drop / num.timestep_s
+        problems.append(_too_many("bed.drop_time_factor", f"the free drop ({drop:.3g} s at the time step "
+                                  f"{num.timestep_s:.3g} s)", total))
+    for dt, chunk in loops:
+        chunk_steps, checks = chunk / dt, math.ceil(b["settle_max_time_s"] / chunk)
+        total += checks * math.ceil(chunk_steps)
+        problems.append(_too_many(f"bed.{field}", f"a check of the settling every {chunk:g} s at the time step "
+                                  f"{dt:.3g} s", chunk_steps))
+        if checks > MAX_RUN_STEPS:
+            problems.append(f"bed.settle_max_time_s: {b['settle_max_time_s']:g} s in checks every {chunk:g} s is a "
+                            f"loop of {_count(checks)} checks, more than {MAX_RUN_STEPS} (INT_MAX: LIGGGHTS 3.8.0 "
+                            "reads a `variable loop` count as a C int, src/variable.cpp); give a shorter time")
+    problems.append(_too_many("bed.settle_max_time_s", f"the bed deck's step counter after {b['settle_max_time_s']:g} s "
+                              "in each of its cooling loops", total, MAX_DECK_STEP))
+    return list(dict.fromkeys(p for p in problems if p))
 
 
 def relaxation_rest_speed_m_s(point: dict[str, Any]) -> float:

@@ -94,6 +94,27 @@ def model_force_n(block_model: str, r1: float, r2: float, gap_m: float, volume: 
     return float(fn(r1, r2, gap_m, volume, gamma, alpha_rad))
 
 
+def bridge_volume_problems(point: dict[str, Any]) -> list[str]:
+    """A wet point whose mean pair's bridge is below LIGGGHTS_MIN_BRIDGE_VOLUME_M3: the binary applies
+    no capillary force to it (volBond1000 < 1e-14 in its cohesion model), so the case would run dry
+    under a wet name, and a w near the smallest float (5e-324) gives no volume at all."""
+    liquid, grains = point["liquid"], point["grains"]
+    if liquid["moisture"] <= 0:
+        return []
+    r_mean = grains["diameter_mean_m"] / 2
+    rho = grains["density_kg_m3"]
+    volume = model_bridge_volume_m3(liquid["model"], *_model_inputs(liquid, rho, r_mean), r_mean, r_mean)
+    if volume >= capillary.LIGGGHTS_MIN_BRIDGE_VOLUME_M3:
+        return []
+    # the volume is proportional to w (the paper's mapping, w-independent, never gets here)
+    per_unit_w = model_bridge_volume_m3(liquid["model"], *_model_inputs({**liquid, "moisture": 1.0}, rho, r_mean),
+                                        r_mean, r_mean)
+    smallest = capillary.LIGGGHTS_MIN_BRIDGE_VOLUME_M3 / per_unit_w
+    return [f"liquid.moisture: w = {liquid['moisture']:.3g} gives the mean pair a bridge of {volume:.3g} m^3, below "
+            f"the {capillary.LIGGGHTS_MIN_BRIDGE_VOLUME_M3:g} m^3 under which LIGGGHTS 3.8.0 applies no capillary "
+            f"force: the case would be dry; give 0 or at least {smallest:.2g} for these grains"]
+
+
 def capillary_block(point: dict[str, Any]) -> CapillaryBlock | None:
     """The block for a wet point, or None for a dry one (a dry deck carries no cohesion model)."""
     liquid, grains = point["liquid"], point["grains"]

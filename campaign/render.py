@@ -18,14 +18,17 @@ import jinja2
 import numpy as np
 
 from . import physics
-from .bedgen import loose_packing_height_m
-from .derive import (
+from .derive import (  # noqa: F401  (stiffness_stages_pa: tests/test_shortcuts.py imports it from here)
+    SETTLE_CHUNK_S,
     DerivedNumerics,
     derive_numerics,
+    drop_time_s,
+    impact_steps,
     relaxation_rest_speed_m_s,
     sleep_settings,
-    smallest_contact_time_s,
+    stage_timesteps,
     steps_for,
+    stiffness_stages_pa,
 )
 from .liquid import capillary_block
 
@@ -36,8 +39,6 @@ TEMPLATE_DIR = Path(os.environ.get("CAMPAIGN_TEMPLATES", Path(__file__).resolve(
 
 _ENUM = re.compile(r"[a-z0-9][a-z0-9_/]*")
 """An enumeration-like word, matched whole (fullmatch: `match` with `$` lets a trailing newline through)."""
-SETTLE_CHUNK_S = 1.0e-3
-"""Simulated time between two checks of the settling criterion, s."""
 
 
 def _num(value: Any) -> str:
@@ -131,20 +132,6 @@ def base_context(point: dict[str, Any], num: DerivedNumerics, run_id: str) -> di
     }
 
 
-STIFFNESS_STAGE_FACTOR = 10.0
-"""Largest rise of E in one relaxation stage: the overlaps of a bed at rest under gravity hold elastic
-energy that a sudden stiffening releases as motion (straight from 5e6 to 70e9 Pa, a bed's surface rose
-0.7 mm); in steps of x10 each release is small and the drag takes it out."""
-
-
-def stiffness_stages_pa(from_pa: float, to_pa: float) -> list[float]:
-    """The intermediate stiffnesses from a parent bed's E to this bed's, geometric, each step <= x10."""
-    if to_pa <= from_pa:
-        return []
-    n = math.ceil(math.log(to_pa / from_pa) / math.log(STIFFNESS_STAGE_FACTOR) - 1e-9)
-    return [from_pa * (to_pa / from_pa) ** (k / n) for k in range(1, n)]
-
-
 def _cooling_loop(point: dict[str, Any], dt: float, chunk_s: float) -> dict[str, Any]:
     b = point["bed"]
     return {"chunk_steps": steps_for(chunk_s, dt),
@@ -166,8 +153,7 @@ def bed_context(bed: BedRun, num: DerivedNumerics | None = None) -> dict[str, An
     stages = []
     if relax:
         parent_e = derive_numerics(bed.parent.point).youngs_modulus_pa
-        for youngs in stiffness_stages_pa(parent_e, num.youngs_modulus_pa):
-            stage_dt = num.timestep_fraction * smallest_contact_time_s(point, youngs)
+        for youngs, stage_dt in stage_timesteps(point, num, parent_e):
             stages.append({"youngs_modulus_pa": youngs, "timestep_s": stage_dt,
                            **_cooling_loop(point, stage_dt, cooling_time)})
     ctx = base_context(point, num, bed.id)
@@ -187,13 +173,6 @@ def bed_context(bed: BedRun, num: DerivedNumerics | None = None) -> dict[str, An
         },
     })
     return ctx
-
-
-def drop_time_s(point: dict[str, Any]) -> float:
-    """The free drop's duration: bed.drop_time_factor free-fall times of the loose packing's top. The
-    falling column's collisions delay its top rows, so the drop must outlast one free fall of the top
-    from rest; grains still in flight when the cooling drag starts sink at their terminal velocity g*tau."""
-    return point["bed"]["drop_time_factor"] * math.sqrt(2.0 * loose_packing_height_m(point) / physics.G_M_S2)
 
 
 def target_x_m(run: ImpactRun) -> float:
@@ -232,7 +211,7 @@ def impact_context(run: ImpactRun) -> dict[str, Any]:
                                       imp["incident_velocity_m_s"], imp["incident_angle_deg"])
     output = output_context(point, num.timestep_s)
     # whole full-dump intervals, so the last snapshot is t_end (or just after it)
-    steps = output["full_every"] * math.ceil(steps_for(imp["t_end_s"], num.timestep_s) / output["full_every"])
+    steps = impact_steps(imp["t_end_s"], output["full_every"], num.timestep_s)
     window = point["analysis"]["surface_window_diameters"] * dmean
     ctx = base_context(point, num, run.id)
     ctx.update({

@@ -14,8 +14,9 @@ import time
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Protocol, TextIO
 
-from ..derive import numerics_problems
+from ..derive import bed_step_problems, derive_numerics, numerics_problems
 from ..errors import SpecError
+from ..liquid import bridge_volume_problems
 from ..runs import Run, is_done
 
 if TYPE_CHECKING:
@@ -47,10 +48,18 @@ class Executor(Protocol):
 
 
 def preflight(plan: Plan) -> None:
-    """Every point must be runnable before the first process starts; all reasons at once."""
+    """Every point must be runnable before the first process starts; all reasons at once: each impact's
+    numerics (derive.numerics_problems), then each bed deck's step counts (derive.bed_step_problems: a
+    bed point has its own time step, and a bed relaxed from a parent goes through its stiffness stages)."""
     problems: list[str] = []
     for run in plan.impacts:
-        for line in numerics_problems(run.point):
+        for line in numerics_problems(run.point) + bridge_volume_problems(run.point):
+            if line not in problems:
+                problems.append(line)
+    for bed in plan.beds:
+        parent_e = None if bed.parent is None else derive_numerics(bed.parent.point).youngs_modulus_pa
+        for line in (bed_step_problems(bed.point, relaxed=bed.parent is not None, parent_youngs_pa=parent_e)
+                     + bridge_volume_problems(bed.point)):
             if line not in problems:
                 problems.append(line)
     if problems:
