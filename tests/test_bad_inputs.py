@@ -107,6 +107,11 @@ CASES: list[tuple[str, str | bytes, str]] = [
     ("window wider than the bed", mutate(**{"impact.target_window_diameters": 50}), "impact.target_window_diameters"),
     ("angle 90", mutate(**{"impact.incident_angle_deg": 90}), "impact.incident_angle_deg"),
     ("moisture 0.5", mutate(**{"liquid.moisture": 0.5}), "liquid.moisture"),
+    ("moisture 5e-324", mutate(**{"liquid.moisture": [5e-324]}), "liquid.moisture: w = 4.94e-324 gives the mean pair a bridge"),
+    ("moisture too small for a bridge", mutate(**{"liquid.moisture": [1e-9]}), "below the 1e-17 m^3 under which LIGGGHTS"),
+    ("t_end 1e300 s", mutate(**{"impact.t_end_s": 1e300}), "impact.t_end_s: 1e+300 s at the time step"),
+    ("t_end past INT_MAX steps", mutate(**{"impact.t_end_s": 1e4}), "more than 2147483647 (INT_MAX"),
+    ("settling for 1e300 s", mutate(**{"bed.settle_max_time_s": 1e300}), "bed.settle_max_time_s"),
     ("contact angle 90", mutate(**{"liquid.contact_angle_deg": 90}), "liquid.contact_angle_deg"),
     ("bond number without target", mutate(**{"liquid.cohesion": "bond_number"}), "liquid.target_bond_number"),
     ("reduced without E", mutate(numerics={"stiffness_policy": "reduced"}), "numerics.reduced_youngs_modulus_pa"),
@@ -192,3 +197,38 @@ def test_mutated_shipped_sweeps_get_only_the_clear_error(tmp_path, target, value
     if isinstance(value, float) and math.isnan(value):
         data[section][field] = value
     _clear_or_accepted(yaml.safe_dump(data, allow_unicode=True), tmp_path)
+
+
+@pytest.mark.parametrize("word", ["easo\n", "easo\nshell rm -rf /", "easo\r"])
+def test_the_deck_guard_refuses_a_word_with_a_line_break(word):
+    """deck_safe is the last guard before a deck: an enumeration-like word must be matched whole, so a
+    trailing newline (which `match` with `$` accepts) cannot start a LIGGGHTS command of its own."""
+    from campaign.render import deck_safe
+
+    deck_safe({"model": "easo", "style": "hooke/stiffness"})
+    with pytest.raises(ValueError, match="numbers and enumerations only"):
+        deck_safe({"capillary": {"model": word}})
+
+
+def test_control_characters_in_a_message_are_shown_escaped(tmp_path, capsys):
+    """A key, a value and a path that hold an ANSI escape, a carriage return or a line break reach the
+    terminal escaped (the terminal would act on them raw); Unicode letters and the layout stay."""
+    import unicodedata
+
+    data = read_yaml(mutate(**{"grains.col\x1b[31mour\r": 1, "grains.d\u00e9j\u00e0\nvu": 2,
+                               "impact.incident_velocity_m_s": "fast\x1b[2J\rX"}))
+    folder = tmp_path / "odd\x1b]0;title\x07\r"
+    folder.mkdir()
+    path = folder / "sweep.yaml"
+    path.write_text(yaml.safe_dump(data, allow_unicode=True))
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err
+    raw = sorted({c for c in err if unicodedata.category(c) == "Cc" and c != "\n"})
+    assert raw == [], raw
+    assert "grains.col\\x1b[31mour\\r: unknown setting" in err
+    assert "odd\\x1b]0;title\\x07\\r" in err and "got 'fast\\x1b[2J\\rX'" in err
+    assert "d\u00e9j\u00e0" in err  # Unicode letters as they are
+    # a line break inside a message stays one, but its continuation cannot start a line of its own
+    lines = err.splitlines()
+    assert lines[0].startswith("campaign: ") and all(line.startswith(("campaign: ", "  - ", "    ")) for line in lines)
+    assert any(line.startswith("    vu: unknown setting") for line in lines)
