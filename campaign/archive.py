@@ -234,6 +234,8 @@ def with_imports(local: pd.DataFrame, imported: pd.DataFrame | None) -> pd.DataF
         return local
     # only the columns both know (a row from an older version lacks a newer column: it stays NaN)
     extra = extra.drop(columns=list(MEMBERSHIP_COLUMNS), errors="ignore")
+    if local.empty:  # an empty frame's columns would turn every whole-number column into floats
+        return extra.reset_index(drop=True)
     return pd.concat([local, extra], ignore_index=True)
 
 

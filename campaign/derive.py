@@ -326,20 +326,21 @@ def drop_time_s(point: dict[str, Any]) -> float:
     return point["bed"]["drop_time_factor"] * math.sqrt(2.0 * loose_packing_height_m(point) / physics.G_M_S2)
 
 
-def bed_step_problems(point: dict[str, Any], relaxed: bool, parent_youngs_pa: float | None = None) -> list[str]:
+def bed_step_problems(point: dict[str, Any], relaxed: bool, parent_point: dict[str, Any] | None = None) -> list[str]:
     """The bed deck's step counts against what LIGGGHTS takes (render.bed_context writes them): the free
     drop's `run` (a dropped bed), and in each cooling loop (the stiffness stages of a bed relaxed from a
-    parent at parent_youngs_pa, the cooling, the quiet check) the `run` between two checks and the
+    parent bed of parent_point, the cooling, the quiet check) the `run` between two checks and the
     `variable loop` count of checks within bed.settle_max_time_s; and what they add up to on the deck's
     step counter. Empty when a point's grains have no size range (numerics_problems says so)."""
-    if diameter_range_m(point["grains"])[0] <= 0:
+    if any(diameter_range_m(p["grains"])[0] <= 0 for p in (point, parent_point) if p is not None):
         return []
     b = point["bed"]
     num = derive_numerics(point, relaxed=relaxed)
     field = "relax_cooling_time_s" if relaxed else "cooling_time_s"
     cooling = b[field]
     loops = [(num.timestep_s, min(SETTLE_CHUNK_S, cooling))] * 2
-    if relaxed and parent_youngs_pa is not None:
+    if relaxed and parent_point is not None:
+        parent_youngs_pa = derive_numerics(parent_point).youngs_modulus_pa
         loops = [(dt, cooling) for _, dt in stage_timesteps(point, num, parent_youngs_pa)] + loops
     problems: list[str | None] = []
     total = 0.0

@@ -53,10 +53,6 @@ class WorkspaceUnusable(EnvironmentProblem):
     """The workspace path cannot hold a campaign (a file, read-only, no space)."""
 
 
-class RunIdentityError(EnvironmentProblem):
-    """A run folder whose statepoint does not match its name (copied or edited by hand)."""
-
-
 class Interrupted(CampaignError):
     """The campaign is stopping: a run that had not started LIGGGHTS yet does not start it."""
 

@@ -9,6 +9,8 @@ import sys
 import pandas as pd
 import pytest
 
+from analysis.convergence_summary import speedup_text
+
 from .conftest import ROOT, smoke_ladder_file
 
 pytestmark = pytest.mark.liggghts
@@ -33,7 +35,7 @@ def test_a_two_rung_ladder_runs_pairs_and_draws(tmp_path):
     assert set(table.verdict) <= {"within", "too wide", "biased", "no interval"}
     summary = (ws / "tables" / "convergence_summary.md").read_text()  # the README's short table
     assert "| all | fine (reference, n = 3" not in summary and "| pooled | fine (reference, n = 3" in summary
-    assert "| pooled | coarse | " in summary and f"| {row.speedup_cpu:.0f}x |" in summary
+    assert "| pooled | coarse | " in summary and f"| {speedup_text(row.speedup_cpu)} |" in summary
     # a second call with --no-run rebuilds the same table without running anything
     again = subprocess.run([sys.executable, "-m", "campaign.cli", "converge", str(path), "--workspace", str(ws),
                             "--no-run"], cwd=ROOT, capture_output=True, text=True, timeout=600)

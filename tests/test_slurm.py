@@ -102,7 +102,12 @@ def test_ids_files_are_the_unfinished_runs_of_the_plan(tmp_path, plan):
     assert json.loads((ws / "sweep.json").read_text())["name"] == "smoke"
 
 
-def test_done_runs_are_left_out(tmp_path, plan, capsys):
+def test_done_runs_are_left_out(tmp_path, plan, capsys, monkeypatch):
+    # a status written by hand has no outputs record, which is damage (tests/test_faults.py), and no
+    # splash.json to table; this test is about which arrays a done run leaves out, so the runs marked
+    # done are taken as whole
+    monkeypatch.setattr("campaign.integrity.damage", lambda ws, run: None)
+    monkeypatch.setattr("campaign.integrity.splash_problem", lambda run_dir: None)
     ws = tmp_path / "ws"
     assert slurm_run(ws) == 0
     dry_bed = next(b for b in plan.beds if b.parent is None)

@@ -14,7 +14,7 @@ import time
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Protocol, TextIO
 
-from ..derive import bed_step_problems, derive_numerics, numerics_problems
+from ..derive import bed_step_problems, numerics_problems
 from ..errors import SpecError
 from ..integrity import is_done
 from ..liquid import bridge_volume_problems
@@ -58,8 +58,8 @@ def preflight(plan: Plan) -> None:
             if line not in problems:
                 problems.append(line)
     for bed in plan.beds:
-        parent_e = None if bed.parent is None else derive_numerics(bed.parent.point).youngs_modulus_pa
-        for line in (bed_step_problems(bed.point, relaxed=bed.parent is not None, parent_youngs_pa=parent_e)
+        parent = None if bed.parent is None else bed.parent.point
+        for line in (bed_step_problems(bed.point, relaxed=bed.parent is not None, parent_point=parent)
                      + bridge_volume_problems(bed.point)):
             if line not in problems:
                 problems.append(line)
