@@ -31,6 +31,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 from campaign.derive import derive_numerics, diameter_range_m, steps_for
+from campaign.execution import execute
 from campaign.physics import Pair, contact_time_s
 from campaign.plan import make_plan
 from campaign.process import run_liggghts
@@ -117,13 +118,13 @@ def scene_costs(ws: Workspace) -> dict:
     beds = {}
     for bed in _chain(wet.bed):
         if not ws.is_done(ws.bed_dir(bed.id)):
-            status = bed.execute(ws)
+            status = execute(ws, bed)
             if status["state"] != DONE:
                 raise RuntimeError(f"bed {bed.id} failed: {status.get('error')}")
         beds[bed_role(bed)] = ws.status(ws.bed_dir(bed.id))
     impacts = {}
     for name, run in (("dry", dry), ("wet", wet)):
-        status = run.execute(ws)
+        status = execute(ws, run)
         if status["state"] != DONE:
             raise RuntimeError(f"impact {run.id} failed: {status.get('error')}")
         impacts[name] = status
@@ -131,8 +132,8 @@ def scene_costs(ws: Workspace) -> dict:
     active = _pick(make_plan(active_sweep), 5.0, 0.0)
     for bed in _chain(active.bed):
         if not ws.is_done(ws.bed_dir(bed.id)):
-            bed.execute(ws)
-    status = active.execute(ws)
+            execute(ws, bed)
+    status = execute(ws, active)
     cost = status.get("cost") or {}
     return {"plan": plan, "beds": beds, "impacts": impacts, "active": status,
             "particle_steps_per_s": cost["particle_steps"] / cost["loop_time_s"]}

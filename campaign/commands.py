@@ -299,9 +299,9 @@ def _dry_run(plan: Plan, ws: Workspace) -> int:
     except BinaryMissing as exc:
         print(f"LIGGGHTS: {exc.messages[0]} (a real run would stop here, before anything ran)")
     for bed in plan.beds:
-        render("bed.in.j2", bed_context(bed))  # proves every deck renders
+        render("bed.in.j2", bed_context(**bed.deck_inputs()))  # proves every deck renders
     for run in plan.impacts:
-        render("impact.in.j2", impact_context(run))
+        render("impact.in.j2", impact_context(**run.deck_inputs()))
     num = derive_numerics(plan.impacts[0].point)
     print(f"dry run: would settle {len(todo_beds)} of {len(plan.beds)} beds and run "
           f"{len(todo_impacts)} of {len(plan.impacts)} impacts in {ws.root}")

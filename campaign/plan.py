@@ -135,7 +135,7 @@ def bed_point(point: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
     }
 
 
-def settle_velocity_m_s(point: dict[str, dict[str, Any]]) -> float:
+def base_bed_characteristic_velocity_m_s(point: dict[str, dict[str, Any]]) -> float:
     """The characteristic velocity of the base bed's spring: bed.settle_characteristic_velocity_m_s, else
     the impact's."""
     own = point["bed"].get("settle_characteristic_velocity_m_s")
@@ -159,7 +159,7 @@ def settle_point(point: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
     base["bed"] = {k: v for k, v in base["bed"].items() if k not in BASE_BED_UNUSED_FIELDS}
     base["numerics"] = {"stiffness_policy": "reduced",
                         "reduced_youngs_modulus_pa": point["bed"]["settle_youngs_modulus_pa"],
-                        "characteristic_velocity_m_s": settle_velocity_m_s(point)}
+                        "characteristic_velocity_m_s": base_bed_characteristic_velocity_m_s(point)}
     return base
 
 
@@ -175,7 +175,7 @@ def _add_bed(beds: dict[str, BedRun], sweep: Sweep, bed_index: int, point: dict[
     if not wet and settle_e is not None:
         base = settle_point(point)
         same_spring = (simulated_youngs_pa(point) == settle_e
-                       and point["numerics"]["characteristic_velocity_m_s"] == settle_velocity_m_s(point))
+                       and point["numerics"]["characteristic_velocity_m_s"] == base_bed_characteristic_velocity_m_s(point))
         if point["numerics"] != base["numerics"] and same_spring:
             return _add_bed(beds, sweep, bed_index, base)
     bpoint = {"sweep_seed": sweep.seed, "bed_index": bed_index, **bed_point(point)}

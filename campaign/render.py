@@ -12,7 +12,7 @@ import math
 import os
 import re
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import jinja2
 import jinja2.meta
@@ -33,9 +33,6 @@ from .derive import (  # noqa: F401  (stiffness_stages_pa: tests/test_shortcuts.
 )
 from .errors import EnvironmentProblem
 from .liquid import capillary_block
-
-if TYPE_CHECKING:
-    from .runs import BedRun, ImpactRun
 
 TEMPLATE_DIR = Path(os.environ.get("CAMPAIGN_TEMPLATES", Path(__file__).resolve().parent.parent / "templates"))
 
@@ -165,12 +162,13 @@ def _cooling_loop(point: dict[str, Any], dt: float, chunk_s: float) -> dict[str,
             "max_chunks": max(1, math.ceil(b["settle_max_time_s"] / chunk_s))}
 
 
-def bed_context(bed: BedRun, num: DerivedNumerics | None = None) -> dict[str, Any]:
-    """A bed is dropped from its loose packing, or relaxed from a parent bed: wetted (same E), or
-    brought to a higher E in stages; then cooled by a drag until every grain is slower than the
-    threshold, and checked to stay so without the drag."""
-    point = bed.point
-    relax = bed.parent is not None
+def bed_context(point: dict[str, Any], run_id: str, seed: int, parent_point: dict[str, Any] | None = None,
+                num: DerivedNumerics | None = None) -> dict[str, Any]:
+    """A bed is dropped from its loose packing, or relaxed from a parent bed (of parent_point): wetted
+    (same E), or brought to a higher E in stages; then cooled by a drag until every grain is slower
+    than the threshold, and checked to stay so without the drag. The inputs are plain values
+    (runs.BedRun.deck_inputs), so the renderer knows nothing of runs."""
+    relax = parent_point is not None
     num = num or derive_numerics(point, relaxed=relax)
     b, g = point["bed"], point["grains"]
     dt = num.timestep_s
@@ -179,13 +177,13 @@ def bed_context(bed: BedRun, num: DerivedNumerics | None = None) -> dict[str, An
     rest_speed = relaxation_rest_speed_m_s(point) if relax else b["settle_velocity_m_s"]
     stages = []
     if relax:
-        parent_e = derive_numerics(bed.parent.point).youngs_modulus_pa
+        parent_e = derive_numerics(parent_point).youngs_modulus_pa
         for youngs, stage_dt in stage_timesteps(point, num, parent_e):
             stages.append({"youngs_modulus_pa": youngs, "timestep_s": stage_dt,
                            **_cooling_loop(point, stage_dt, cooling_time)})
-    ctx = base_context(point, num, bed.id)
+    ctx = base_context(point, num, run_id)
     ctx.update({
-        "seed": bed.seed,
+        "seed": seed,
         "n_grains": g["count"],
         "settle": {
             "velocity_m_s": rest_speed,
@@ -202,12 +200,13 @@ def bed_context(bed: BedRun, num: DerivedNumerics | None = None) -> dict[str, An
     return ctx
 
 
-def target_x_m(run: ImpactRun) -> float:
-    """This repeat's seeded impact point: uniform within the target window around the bed centre, m."""
-    dmean = run.point["grains"]["diameter_mean_m"]
-    length = run.point["bed"]["length_diameters"] * dmean
-    half = run.point["impact"]["target_window_diameters"] * dmean / 2.0
-    return length / 2.0 + np.random.default_rng(run.seed).uniform(-half, half)
+def target_x_m(point: dict[str, Any], seed: int) -> float:
+    """A repeat's seeded impact point (seed: the impact's): uniform within the target window around
+    the bed centre, m."""
+    dmean = point["grains"]["diameter_mean_m"]
+    length = point["bed"]["length_diameters"] * dmean
+    half = point["impact"]["target_window_diameters"] * dmean / 2.0
+    return length / 2.0 + np.random.default_rng(seed).uniform(-half, half)
 
 
 def output_context(point: dict[str, Any], dt: float) -> dict[str, Any]:
@@ -220,19 +219,20 @@ def output_context(point: dict[str, Any], dt: float) -> dict[str, Any]:
                            else steps_for(out["pair_dump_interval_s"], dt))}
 
 
-def impact_context(run: ImpactRun) -> dict[str, Any]:
-    """The impact deck's numbers; the launch is aimed at this repeat's target point.
+def impact_context(point: dict[str, Any], run_id: str, bed_id: str, seed: int,
+                   num: DerivedNumerics | None = None) -> dict[str, Any]:
+    """The impact deck's numbers; the launch is aimed at this repeat's target point (of its seed).
+    The inputs are plain values (runs.ImpactRun.deck_inputs); `num` when the caller has derived them.
 
     The deck finds the surface height at the target on the bed it reads (the top of the grains within
     the surface window), so the rendered deck depends on the settings alone and any settled bed fits.
     The flight time, and so the launch x, depend only on the launch height above that surface.
     """
-    point = run.point
-    num = derive_numerics(point)
+    num = num or derive_numerics(point)
     g, imp = point["grains"], point["impact"]
     dmean = g["diameter_mean_m"]
     length = point["bed"]["length_diameters"] * dmean
-    target_x = target_x_m(run)
+    target_x = target_x_m(point, seed)
     height = imp["launch_height_diameters"] * dmean
     launch = physics.ballistic_launch(target_x, 0.0, height, imp["incident_diameter_m"] / 2,
                                       imp["incident_velocity_m_s"], imp["incident_angle_deg"])
@@ -240,9 +240,9 @@ def impact_context(run: ImpactRun) -> dict[str, Any]:
     # whole full-dump intervals, so the last snapshot is t_end (or just after it)
     steps = impact_steps(imp["t_end_s"], output["full_every"], num.timestep_s)
     window = point["analysis"]["surface_window_diameters"] * dmean
-    ctx = base_context(point, num, run.id)
+    ctx = base_context(point, num, run_id)
     ctx.update({
-        "bed_id": run.bed.id,
+        "bed_id": bed_id,
         "n_grains": g["count"],
         "incident": {"id": g["count"] + 1, "x_m": float(np.mod(launch.x_m, length)), "height_m": height,
                      "vx_m_s": launch.vx_m_s, "vz_m_s": launch.vz_m_s, "diameter_m": imp["incident_diameter_m"],

@@ -26,9 +26,9 @@ def reference_decks() -> dict[str, str]:
         run = next(r for r in plan.impacts
                    if r.incident_velocity == 5.0 and r.moisture == (moisture or 0.0) and r.repeat == 0)
         if moisture is None:
-            decks[name] = render("bed.in.j2", bed_context(run.bed))
+            decks[name] = render("bed.in.j2", bed_context(**run.bed.deck_inputs()))
         else:
-            decks[name] = render("impact.in.j2", impact_context(run))
+            decks[name] = render("impact.in.j2", impact_context(**run.deck_inputs()))
     return decks
 
 

@@ -30,7 +30,7 @@ def _point(sweep_dict, **shortcuts):
 def test_no_shell_keeps_every_frozen_grain(sweep_dict):
     run = _point(sweep_dict, frozen_depth_diameters=3, frozen_distance_diameters=4)
     assert trim_context(run.point, 0.0, 1.0) is None
-    assert "delete_atoms" not in render("impact.in.j2", impact_context(run))
+    assert "delete_atoms" not in render("impact.in.j2", impact_context(**run.deck_inputs()))
 
 
 def test_shell_depth_and_stretch_are_the_frozen_ones_plus_the_shell(sweep_dict):
@@ -51,7 +51,7 @@ def test_shell_depth_and_stretch_are_the_frozen_ones_plus_the_shell(sweep_dict):
 
 def test_deck_deletes_after_freezing_and_counts_what_it_kept(sweep_dict):
     run = _point(sweep_dict, frozen_depth_diameters=3, frozen_distance_diameters=4, frozen_shell_diameters=2)
-    deck = render("impact.in.j2", impact_context(run))
+    deck = render("impact.in.j2", impact_context(**run.deck_inputs()))
     order = ["group frozen union deep far", "neigh_modify exclude group frozen frozen",
              "group trimfar subtract all keptx surface", "group trimmed union trimdeep trimfar",
              "delete_atoms group trimmed compress no", "CAMPAIGN_TRIMMED bed_grains_kept",
@@ -60,7 +60,7 @@ def test_deck_deletes_after_freezing_and_counts_what_it_kept(sweep_dict):
     assert positions == sorted(positions)
     disks = _point(sweep_dict, geometry="disks", frozen_depth_diameters=3, frozen_distance_diameters=4,
                    frozen_shell_diameters=2)
-    disk_deck = render("impact.in.j2", impact_context(disks))
+    disk_deck = render("impact.in.j2", impact_context(**disks.deck_inputs()))
     assert "region trimdeep block INF INF INF ${ztrim} INF INF" in disk_deck
     assert "region surface block INF INF ${zshell} INF INF INF" in disk_deck
 

@@ -32,8 +32,8 @@ def test_a_disk_weighs_rho_pi_r2_per_metre_as_liggghts_gives_it():
 
 def test_disk_decks_are_2d_in_the_x_y_plane(sweep_dict):
     plan = make_plan(parse_sweep(disks(sweep_dict)))
-    impact = render("impact.in.j2", impact_context(plan.impacts[0]))
-    bed = render("bed.in.j2", bed_context(plan.beds[0]))
+    impact = render("impact.in.j2", impact_context(**plan.impacts[0].deck_inputs()))
+    bed = render("bed.in.j2", bed_context(**plan.beds[0].deck_inputs()))
     for deck in (impact, bed):
         assert "dimension 2" in deck and "boundary p fm p" in deck and "fix twod all enforce2d" in deck
         assert "yplane 0.0" in deck and "vector 0.0 -1.0 0.0" in deck

@@ -29,8 +29,8 @@ def test_dry_deck_has_no_cohesion_and_wet_deck_has_the_paper_liquid():
     plan = _plan()
     dry = next(r for r in plan.impacts if r.moisture == 0)
     wet = next(r for r in plan.impacts if r.moisture == 0.03)
-    dry_deck = render("impact.in.j2", impact_context(dry))
-    wet_deck = render("impact.in.j2", impact_context(wet))
+    dry_deck = render("impact.in.j2", impact_context(**dry.deck_inputs()))
+    wet_deck = render("impact.in.j2", impact_context(**wet.deck_inputs()))
     assert "cohesion" not in dry_deck and "surfaceTension" not in dry_deck
     assert "cohesion easo/capillary/viscous" in wet_deck
     assert "surfaceTension scalar 0.025" in wet_deck
@@ -43,8 +43,8 @@ def test_dry_deck_has_no_cohesion_and_wet_deck_has_the_paper_liquid():
 def test_bed_and_impact_share_one_contact_block():
     plan = _plan()
     run = next(r for r in plan.impacts if r.moisture == 0.02)
-    bed = render("bed.in.j2", bed_context(run.bed)).splitlines()
-    imp = render("impact.in.j2", impact_context(run)).splitlines()
+    bed = render("bed.in.j2", bed_context(**run.bed.deck_inputs())).splitlines()
+    imp = render("impact.in.j2", impact_context(**run.deck_inputs())).splitlines()
     for key in ("youngsModulus", "coefficientRestitution", "pair_style", "maxSeparationDistanceRatio",
                 "surfaceLiquidContentInitial", "timestep"):
         line_bed = [ln for ln in bed if key in ln and not ln.startswith("#")]
@@ -58,7 +58,7 @@ def test_bed_and_impact_share_one_contact_block():
 def test_wet_bed_relaxes_from_its_dry_parent():
     plan = _plan()
     wet = next(b for b in plan.beds if b.point["liquid"]["moisture"] > 0)
-    deck = render("bed.in.j2", bed_context(wet))
+    deck = render("bed.in.j2", bed_context(**wet.deck_inputs()))
     assert "read_data parent.data" in deck and "run 0" in deck
     assert "# 1. free drop" not in deck
 
@@ -68,7 +68,7 @@ def test_paper_stiffness_deck_declares_hard_particles():
     run = plan.impacts[0]
     point = {s: dict(b) for s, b in run.point.items()}
     point["numerics"]["stiffness_policy"] = "paper"
-    ctx = impact_context(dataclasses.replace(run, point=point))
+    ctx = impact_context(**dataclasses.replace(run, point=point).deck_inputs())
     deck = render("impact.in.j2", ctx)
     assert "hard_particles yes" in deck and "youngsModulus peratomtype 7e+10" in deck
 
@@ -116,7 +116,7 @@ def test_the_drop_lasts_the_set_number_of_free_fall_times():
         point = copy.deepcopy(soft.point)
         point["bed"]["drop_time_factor"] = factor
         bed = dataclasses.replace(soft, point=point)
-        deck = render("bed.in.j2", bed_context(bed))
+        deck = render("bed.in.j2", bed_context(**bed.deck_inputs()))
         steps[factor] = int(re.search(r"# 1\. free drop.*\nrun (\d+)", deck).group(1))
         t_ff = math.sqrt(2 * loose_packing_height_m(point) / physics.G_M_S2)
         assert steps[factor] * derive_numerics(point).timestep_s == pytest.approx(factor * t_ff, rel=1e-4)

@@ -41,7 +41,7 @@ def test_soft_settle_makes_one_base_bed_and_relaxes_each_stiffness_from_it(sweep
     assert len(relaxed) == 2 and {b.parent.id for b in relaxed} == {base[0].id}
     wet = [b for b in plan.beds if b.point["liquid"]["moisture"] > 0]
     assert {b.parent.id for b in wet} == {b.id for b in relaxed}
-    deck = render("bed.in.j2", bed_context(max(relaxed, key=lambda b: derive_numerics(b.point).youngs_modulus_pa)))
+    deck = render("bed.in.j2", bed_context(**max(relaxed, key=lambda b: derive_numerics(b.point).youngs_modulus_pa).deck_inputs()))
     assert "read_data parent.data" in deck and "stiffness stage" in deck and "run 0" not in deck
     assert deck.index("fix m1 all property/global youngsModulus peratomtype 1") < deck.index("# 2. grain cooling")
 
@@ -64,11 +64,11 @@ def test_a_settle_spring_of_its_own_drops_the_base_bed_softer_and_relaxes_to_the
     # the drop's step grows as the spring softens: kn ~ v^(2/5), so t_c ~ v^(-1/5)
     ratio = derive_numerics(base_own.point).timestep_s / derive_numerics(base_same.point).timestep_s
     assert ratio == pytest.approx(v_impact ** 0.2, rel=1e-6)
-    drop = render("bed.in.j2", bed_context(base_own))
+    drop = render("bed.in.j2", bed_context(**base_own.deck_inputs()))
     assert "characteristicVelocity scalar 1\n" in drop
     relaxed = [b for b in own.beds if b.parent is not None and b.point["liquid"]["moisture"] == 0]
     assert relaxed and {b.parent.id for b in relaxed} == {base_own.id}
-    relax = render("bed.in.j2", bed_context(relaxed[0]))
+    relax = render("bed.in.j2", bed_context(**relaxed[0].deck_inputs()))
     assert f"characteristicVelocity scalar {v_impact:g}\n" in relax and "read_data parent.data" in relax
     # a new base packing: every bed and impact is new, and the record names the spring
     assert not {b.id for b in own.beds} & {b.id for b in same.beds}
@@ -109,7 +109,7 @@ def test_a_relaxation_rests_at_its_own_speed_and_the_dropped_bed_at_the_papers(s
     assert bases[0] == bases[1]  # one drop, shared: the base bed does not relax
     assert not {b.id for b in paper.beds if b.parent} & {b.id for b in loose.beds if b.parent}
     for bed in loose.beds:
-        ctx = bed_context(bed)
+        ctx = bed_context(**bed.deck_inputs())
         speed = 3.0e-4 if bed.parent is not None else 1.0e-5
         assert ctx["settle"]["velocity_m_s"] == speed, bed.id
         deck = render("bed.in.j2", ctx)
@@ -118,7 +118,7 @@ def test_a_relaxation_rests_at_its_own_speed_and_the_dropped_bed_at_the_papers(s
     # unset, the relaxations rest where the drop does, and no id changes
     unset = _plan(sweep_dict, **soft, **{"bed.relax_velocity_m_s": None})
     assert [b.id for b in unset.beds] == [b.id for b in paper.beds]
-    assert all(bed_context(b)["settle"]["velocity_m_s"] == 1.0e-5 for b in unset.beds)
+    assert all(bed_context(**b.deck_inputs())["settle"]["velocity_m_s"] == 1.0e-5 for b in unset.beds)
 
 
 def test_a_wet_bed_may_rest_at_its_own_speed_and_no_dry_run_is_rekeyed(sweep_dict):
@@ -130,11 +130,11 @@ def test_a_wet_bed_may_rest_at_its_own_speed_and_no_dry_run_is_rekeyed(sweep_dic
     assert dry[0] == dry[1]  # the drop and the dry relaxation, and every dry impact, are shared
     for bed in wet_own.beds:
         wet = bed.point["liquid"]["moisture"] > 0
-        assert bed_context(bed)["settle"]["velocity_m_s"] == (3.0e-4 if wet else 1.0e-5), bed.id
+        assert bed_context(**bed.deck_inputs())["settle"]["velocity_m_s"] == (3.0e-4 if wet else 1.0e-5), bed.id
     assert {r.id for r in wet_own.impacts if r.moisture > 0}.isdisjoint({r.id for r in paper.impacts})
     # a wet bed's own speed wins over every relaxation's; without it, the shared one holds
     both = _plan(sweep_dict, **soft, **{"bed.relax_velocity_m_s": 1.0e-3, "bed.wet_relax_velocity_m_s": 3.0e-4})
-    speeds = {(b.parent is None, b.point["liquid"]["moisture"] > 0): bed_context(b)["settle"]["velocity_m_s"]
+    speeds = {(b.parent is None, b.point["liquid"]["moisture"] > 0): bed_context(**b.deck_inputs())["settle"]["velocity_m_s"]
               for b in both.beds}
     assert speeds == {(True, False): 1.0e-5, (False, False): 1.0e-3, (False, True): 3.0e-4}
 
@@ -148,9 +148,9 @@ def test_a_relaxation_may_take_its_own_time_step_and_the_drop_keeps_its_own(swee
     assert not {b.id for b in paper.beds if b.parent} & {b.id for b in coarse.beds if b.parent}
     by_key = {(b.point["liquid"]["moisture"], b.parent is None): b for b in paper.beds}
     for bed in coarse.beds:
-        ctx = bed_context(bed)
+        ctx = bed_context(**bed.deck_inputs())
         twin = by_key[(bed.point["liquid"]["moisture"], bed.parent is None)]
-        ratio = ctx["numerics"]["timestep_s"] / bed_context(twin)["numerics"]["timestep_s"]
+        ratio = ctx["numerics"]["timestep_s"] / bed_context(**twin.deck_inputs())["numerics"]["timestep_s"]
         assert ratio == pytest.approx(1.0 if bed.parent is None else 2.0, rel=1e-12), bed.id
         deck = render("bed.in.j2", ctx)
         steps = [float(line.split()[1]) for line in deck.splitlines() if line.startswith("timestep ")]
@@ -197,21 +197,21 @@ def test_frozen_stretch_wraps_around_the_periodic_bed(sweep_dict):
 def test_impact_deck_freezes_and_starts_after_the_closed_form_flight(sweep_dict):
     run = _plan(sweep_dict, **{"shortcuts.frozen_depth_diameters": 3, "shortcuts.frozen_distance_diameters": 5,
                                "shortcuts.flight": "closed_form"}).impacts[0]
-    ctx = impact_context(run)
+    ctx = impact_context(**run.deck_inputs())
     deck = render("impact.in.j2", ctx)
     assert "group frozen union deep far" in deck and "neigh_modify exclude group frozen frozen" in deck
     assert "fix integr mobile nve/sphere" in deck
     assert "reset_timestep ${sstart}" in deck and f"run {ctx['impact']['steps']} upto" in deck
     # the flight ends half a grain above the highest grain top (dry: no bridge reach to add)
     assert ctx["impact"]["flight"]["clearance_m"] == pytest.approx(0.5 * run.point["grains"]["diameter_mean_m"])
-    plain = render("impact.in.j2", impact_context(_plan(sweep_dict).impacts[0]))
+    plain = render("impact.in.j2", impact_context(**(_plan(sweep_dict).impacts[0]).deck_inputs()))
     assert "frozen" not in plain.replace("liquidtransfer", "") and "reset_timestep 0" in plain
 
 
 def test_wet_flight_clearance_adds_the_bridge_reach(sweep_dict):
     plan = _plan(sweep_dict, **{"shortcuts.flight": "closed_form"})
     wet = next(r for r in plan.impacts if r.moisture > 0)
-    ctx = impact_context(wet)
+    ctx = impact_context(**wet.deck_inputs())
     reach = ctx["capillary"]["max_separation_ratio"] - 1
     d_max = derive_numerics(wet.point).diameter_max_m
     assert ctx["impact"]["flight"]["clearance_m"] == pytest.approx(

@@ -33,15 +33,15 @@ def _impact(sweep_dict, **shortcuts):
 
 def test_off_by_default_same_ids_and_beds(sweep_dict):
     plain, sleeping = _impact(sweep_dict), _impact(sweep_dict, sleep_after_impact_s=0.002)
-    assert impact_context(plain)["impact"]["sleep"] is None
+    assert impact_context(**plain.deck_inputs())["impact"]["sleep"] is None
     assert plain.id != sleeping.id and plain.bed.id == sleeping.bed.id
-    deck = render("impact.in.j2", impact_context(plain))
+    deck = render("impact.in.j2", impact_context(**plain.deck_inputs()))
     assert "sleep" not in deck and deck.count("\nrun ") == 2  # run 0 for the surface, then the impact
 
 
 def test_deck_sleeps_on_its_step_after_writing_what_it_freezes(sweep_dict):
     run = _impact(sweep_dict, sleep_after_impact_s=0.002, sleep_speed_m_s=0.005)
-    ctx = impact_context(run)
+    ctx = impact_context(**run.deck_inputs())
     sleep, dt = ctx["impact"]["sleep"], ctx["derived"]["timestep_s"]
     assert sleep["step"] * dt == pytest.approx(ctx["derived"]["launch"]["flight_time_s"] + 0.002, abs=dt)
     deck = render("impact.in.j2", ctx)
@@ -54,12 +54,12 @@ def test_deck_sleeps_on_its_step_after_writing_what_it_freezes(sweep_dict):
     assert positions == sorted(positions)
     # past the end, nothing sleeps
     late = _impact(sweep_dict, sleep_after_impact_s=1.0)
-    assert impact_context(late)["impact"]["sleep"] is None
+    assert impact_context(**late.deck_inputs())["impact"]["sleep"] is None
 
 
 def test_later_looks_freeze_more_and_never_wake_a_sleeper(sweep_dict):
     run = _impact(sweep_dict, sleep_after_impact_s=0.002, sleep_again_every_s=0.001)
-    ctx = impact_context(run)
+    ctx = impact_context(**run.deck_inputs())
     sleep, dt, end = ctx["impact"]["sleep"], ctx["derived"]["timestep_s"], ctx["impact"]["steps"]
     looks = sleep["looks"]
     assert looks[0] == sleep["step"] and all(step < end for step in looks) and 2 <= len(looks) <= MAX_LOOKS
@@ -82,7 +82,7 @@ def test_later_looks_freeze_more_and_never_wake_a_sleeper(sweep_dict):
     once = _impact(sweep_dict, sleep_after_impact_s=0.002)
     assert run.bed.id == once.bed.id and run.id != once.id
     # many looks are capped (two groups each, of LIGGGHTS' 32)
-    often = impact_context(_impact(sweep_dict, sleep_after_impact_s=0.002, sleep_again_every_s=1.0e-5))
+    often = impact_context(**_impact(sweep_dict, sleep_after_impact_s=0.002, sleep_again_every_s=1.0e-5).deck_inputs())
     assert len(often["impact"]["sleep"]["looks"]) == MAX_LOOKS
 
 
@@ -99,7 +99,7 @@ def test_later_looks_need_a_first_one(sweep_dict):
 
 
 def test_a_wet_bed_looks_at_its_own_time_and_speed_and_dry_runs_keep_their_ids(sweep_dict):
-    from campaign.runs import shortcuts_record
+    from campaign.execution import shortcuts_record
     data = copy.deepcopy(sweep_dict)
     data["liquid"]["moisture"] = [0.0, 0.03]
     data.setdefault("shortcuts", {}).update(sleep_after_impact_s=0.004, sleep_speed_m_s=1.0e-3)
@@ -107,7 +107,7 @@ def test_a_wet_bed_looks_at_its_own_time_and_speed_and_dry_runs_keep_their_ids(s
     data["shortcuts"].update(wet_sleep_after_impact_s=0.002, wet_sleep_speed_m_s=5.0e-3)
     own = make_plan(parse_sweep(data))
     for run in own.impacts:
-        ctx = impact_context(run)
+        ctx = impact_context(**run.deck_inputs())
         sleep, dt = ctx["impact"]["sleep"], ctx["derived"]["timestep_s"]
         wet = run.point["liquid"]["moisture"] > 0
         after, speed = (0.002, 5.0e-3) if wet else (0.004, 1.0e-3)

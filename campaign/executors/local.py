@@ -14,8 +14,9 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, TextIO
 
 from ..errors import WorkspaceUnusable
+from ..execution import execute, fail_preparation, fail_unrun
 from ..process import kill_running
-from ..runs import Run, fail_preparation, fail_unrun
+from ..runs import Run
 from ..workspace import DONE, os_reason
 from .base import CampaignOutcome, Progress, unfinished
 
@@ -108,7 +109,7 @@ class LocalExecutor:
               ws: Workspace) -> None:
         while schedule.ready and len(futures) < self.jobs:
             run = schedule.next_ready()
-            futures[pool.submit(run.execute, ws)] = run
+            futures[pool.submit(execute, ws, run)] = run
 
     @staticmethod
     def _settle(fut: Future, run: Run, ws: Workspace, schedule: _Schedule, outcome: CampaignOutcome,

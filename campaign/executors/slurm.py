@@ -48,9 +48,10 @@ import yaml
 
 from ..binary import liggghts_path
 from ..errors import EXIT_ENVIRONMENT, EXIT_OK, EXIT_RUN_FAILED, EnvironmentProblem, UsageError, WorkspaceBusy
+from ..execution import execute, fail_preparation, fail_unrun
 from ..integrity import is_done
 from ..plan import Plan
-from ..runs import BedRun, Run, fail_preparation, fail_unrun
+from ..runs import BedRun, Run
 from ..workspace import DONE, FAILED, Workspace, atomic_write_json, atomic_write_text
 from .base import CampaignOutcome, hms, unfinished
 
@@ -395,7 +396,7 @@ def _execute_terminable(ws: Workspace, run: Run) -> dict:
     """Execute the run; SIGTERM (a time limit, scancel, preemption) marks it failed with that reason."""
     previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
-        return run.execute(ws)
+        return execute(ws, run)
     except Terminated as exc:
         return fail_preparation(ws, run.folder(ws), exc, reason="terminated",
                                 error="terminated by SIGTERM (SLURM time limit, scancel or preemption)")
