@@ -14,31 +14,22 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
-from .derive import WET_SLEEP_FIELDS, simulated_youngs_pa
+from .derive import simulated_youngs_pa
 from .identity import derived_seed, point_id
+from .roles import NOT_BASE_BED, NOT_BED, NOT_RUN, WET_ONLY
 from .runs import BedRun, ImpactRun
-from .spec import SECTIONS, Sweep
+from .spec import SECTIONS, Sweep, fields_with, sections_with
 
-DRY_UNUSED_BED_FIELDS = ("wet_preparation", "wet_relax_velocity_m_s")
-"""Bed settings only a wet bed uses: a dry point drops them, so setting them re-keys no dry bed or impact."""
+DRY_UNUSED_FIELDS = fields_with(WET_ONLY)
+"""Settings only a wet bed uses: a dry point drops them, so setting them re-keys no dry bed or impact
+(a dry point's liquid block is w = 0 alone)."""
 
-BED_SECTIONS = ("grains", "material", "bed", "liquid", "numerics", "shortcuts")
+DRY_UNUSED_BED_FIELDS = tuple(f for s, f in DRY_UNUSED_FIELDS if s == "bed")
+
+BED_SECTIONS = tuple(s for s in SECTIONS if s not in sections_with(NOT_BED))
 """Settings a settled bed depends on (the impact, output and analysis blocks do not shape it)."""
 
-BED_EXCLUDED_FIELDS = {
-    ("bed", "count"),
-    ("numerics", "timestep_fraction"),  # beds use bed.settle_timestep_fraction
-    ("numerics", "neighbor_skin_diameters"),  # beds use derive.BED_SKIN_DIAMETERS
-    ("shortcuts", "frozen_depth_diameters"),
-    ("shortcuts", "frozen_distance_diameters"),
-    ("shortcuts", "frozen_shell_diameters"),
-    ("shortcuts", "flight"),
-    ("shortcuts", "sleep_after_impact_s"),
-    ("shortcuts", "sleep_speed_m_s"),
-    ("shortcuts", "sleep_again_every_s"),
-    ("shortcuts", "wet_sleep_after_impact_s"),
-    ("shortcuts", "wet_sleep_speed_m_s"),
-}
+BED_EXCLUDED_FIELDS = set(fields_with(NOT_BED, BED_SECTIONS))
 """Settings that select or use beds without changing one: impacts that differ only in these share beds."""
 
 IMPACT_SEED_STREAM = 1
@@ -105,8 +96,8 @@ def _resolve(point: dict[str, dict[str, Any]], largest_velocity: float) -> dict[
     """
     if point["liquid"]["moisture"] == 0:
         point["liquid"] = {"moisture": 0.0}
-        point["bed"] = {k: v for k, v in point["bed"].items() if k not in DRY_UNUSED_BED_FIELDS}
-        point["shortcuts"] = {k: v for k, v in point["shortcuts"].items() if k not in WET_SLEEP_FIELDS.values()}
+        for section in {s for s, _ in DRY_UNUSED_FIELDS} - {"liquid"}:
+            point[section] = {k: v for k, v in point[section].items() if (section, k) not in DRY_UNUSED_FIELDS}
     if point["numerics"]["characteristic_velocity_m_s"] is None:
         point["numerics"]["characteristic_velocity_m_s"] = largest_velocity
     if point["impact"]["incident_diameter_m"] is None:
@@ -114,10 +105,10 @@ def _resolve(point: dict[str, dict[str, Any]], largest_velocity: float) -> dict[
     return point
 
 
-RUN_EXCLUDED_FIELDS = {("impact", "repeats")}
+RUN_EXCLUDED_FIELDS = {(s, f) for s, f in fields_with(NOT_RUN) if s not in sections_with(NOT_RUN)}
 """Settings that do not change what one impact computes: more repeats keep the finished ones."""
 
-RUN_EXCLUDED_SECTIONS = {"analysis"}
+RUN_EXCLUDED_SECTIONS = set(sections_with(NOT_RUN))
 """Analysis definitions are applied to finished dumps; changing them reruns no simulation."""
 
 
@@ -142,8 +133,7 @@ def base_bed_characteristic_velocity_m_s(point: dict[str, dict[str, Any]]) -> fl
     return point["numerics"]["characteristic_velocity_m_s"] if own is None else own
 
 
-BASE_BED_UNUSED_FIELDS = (*DRY_UNUSED_BED_FIELDS, "relax_cooling_time_s", "relax_velocity_m_s",
-                          "relax_timestep_fraction")
+BASE_BED_UNUSED_FIELDS = (*DRY_UNUSED_BED_FIELDS, *(f for _, f in fields_with(NOT_BASE_BED, ("bed",))))
 """Bed settings a base bed, dropped dry and never relaxed, does not use: rungs that differ only in
 them share one base bed (one drop, one packing) instead of dropping the same grains again."""
 

@@ -13,7 +13,7 @@ import math
 import re
 import reprlib
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import (
     BaseModel,
@@ -28,6 +28,7 @@ from pydantic import (
 from analysis.definitions import DEFINITIONS, SPEED_DEFINITIONS
 
 from .errors import SpecError
+from .roles import NOT_BASE_BED, NOT_BED, NOT_RUN, RUNG, RUNG_RESTRICTABLE, WET_ONLY, roles
 from .sweepfile import read_sweep_file, read_yaml  # noqa: F401  (read_yaml: the tests' loader)
 
 __all__ = ["SpecError", "Sweep", "load_sweep", "parse_sweep"]
@@ -80,6 +81,8 @@ class Section(BaseModel):
     """Base of every schema block: unknown keys are errors, and models are immutable."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, validate_default=True)
+    section_roles: ClassVar[tuple[str, ...]] = ()
+    """Roles (campaign/roles.py) every field of the section has, besides its own."""
 
 
 class Grains(Section):
@@ -125,9 +128,11 @@ class Bed(Section):
     """The settled bed: a periodic strip of grains dropped and cooled until at rest."""
 
     length_diameters: axis(Num, gt=2) = Field(100.0, description="periodic length in x, in <d>")
-    count: Whole = Field(1, ge=1, description="distinct settled beds; repeat r uses bed r mod count")
+    count: Whole = Field(1, ge=1, description="distinct settled beds; repeat r uses bed r mod count",
+                         json_schema_extra=roles(NOT_BED))
     settle_velocity_m_s: axis(Num, gt=0) = Field(
-        1.0e-5, description="settling ends when every grain is slower than this, m/s"
+        1.0e-5, description="settling ends when every grain is slower than this, m/s",
+        json_schema_extra=roles(RUNG),
     )
     relax_velocity_m_s: axis(Num, gt=0) | None = Field(
         None,
@@ -136,12 +141,14 @@ class Bed(Section):
         "base bed still settles to settle_velocity_m_s. A relaxation's last stretch is one or a few grains "
         "creeping at 1e-5 to 1e-3 m/s, slower than impacts put grains to sleep "
         "(shortcuts.sleep_speed_m_s). null: settle_velocity_m_s",
+        json_schema_extra=roles(NOT_BASE_BED, RUNG),
     )
     wet_relax_velocity_m_s: axis(Num, gt=0) | None = Field(
         None,
         description="shortcut: on a wet bed made from its dry parent (wet_preparation relax_dry), the speed "
         "below which the wetting relaxation ends, m/s, instead of relax_velocity_m_s; the dry beds keep "
         "theirs. null: relax_velocity_m_s",
+        json_schema_extra=roles(WET_ONLY, RUNG),
     )
     settle_max_time_s: axis(Num, gt=0) = Field(
         2.0, description="simulated time after which an unsettled bed is a failed run, s"
@@ -149,9 +156,11 @@ class Bed(Section):
     cooling_time_s: axis(Num, gt=0) = Field(
         2.0e-3,
         description="relaxation time of the viscous 'grain cooling' drag applied while settling, s",
+        json_schema_extra=roles(RUNG),
     )
     drop_height_diameters: axis(Num, ge=0) = Field(
-        2.0, description="gap between the floor and the lowest grain at the start of the drop, in <d>"
+        2.0, description="gap between the floor and the lowest grain at the start of the drop, in <d>",
+        json_schema_extra=roles(RUNG),
     )
     drop_time_factor: axis(Num, ge=0.5, le=10) = Field(
         2.0,
@@ -159,6 +168,7 @@ class Bed(Section):
         "then the cooling drag takes over. The column has landed well before 1 (its kinetic energy is "
         "below 1% of its peak at 0.6 on a 5000-grain bed); what is left moving then are surface grains "
         "rolling, which the drag stops sooner than a longer drop would",
+        json_schema_extra=roles(RUNG),
     )
     settle_youngs_modulus_pa: axis(Num, ge=5.0e6, le=1.0e12) | None = Field(
         None,
@@ -166,6 +176,7 @@ class Bed(Section):
         "then relaxed in stiffness stages (x10 each) to the impact's E. A soft settle is cheap, and every "
         "stiffness then starts from the same packing, so runs that differ in E are paired on the same "
         "grains; null: settle at the impact's E",
+        json_schema_extra=roles(RUNG),
     )
     settle_characteristic_velocity_m_s: axis(Num, ge=0.01, le=1000) | None = Field(
         None,
@@ -175,12 +186,14 @@ class Bed(Section):
         "drop and the cooling scales as v^(-1/5); the relaxation brings the bed to the impact's spring. "
         "Measured on the dun2022 beds at 1 m/s (README, 'Base bed spring'): base beds 10-22% cheaper, the "
         "packing 1-3% denser; not used there. null: the impact's (numerics.characteristic_velocity_m_s)",
+        json_schema_extra=roles(RUNG),
     )
     settle_timestep_fraction: axis(Num, ge=0.001, le=0.25) = Field(
         0.1,
         description="time step of every bed-preparation stage (drop, cooling, stiffness and wet relaxation) "
         "as a fraction of its smallest contact time; apart from the impact's own, so impacts that differ "
         "only in numerics.timestep_fraction share their beds",
+        json_schema_extra=roles(RUNG),
     )
     relax_timestep_fraction: axis(Num, ge=0.001, le=0.25) | None = Field(
         None,
@@ -189,17 +202,20 @@ class Bed(Section):
         "settle_timestep_fraction. A relaxation starts from a bed at rest and its grains move by less than "
         "an overlap, so the chaotic drop that made the bed is not redone at the larger step. "
         "null: settle_timestep_fraction",
+        json_schema_extra=roles(NOT_BASE_BED, RUNG),
     )
     relax_cooling_time_s: axis(Num, gt=0) = Field(
         5.0e-4,
         description="relaxation time of the viscous drag while a settled bed is relaxed to a new stiffness "
         "or wetted, s: the grains only have to shed the energy of changed overlaps, not a drop",
+        json_schema_extra=roles(NOT_BASE_BED, RUNG),
     )
     wet_preparation: Literal["relax_dry", "drop_wet"] = Field(
         "relax_dry",
         description="relax_dry: a wet bed is the dry bed of the same seed, wetted and cooled again under "
         "cohesion (same packing at every w, so moisture is compared on the same grains); drop_wet: "
         "the loose packing is dropped and settled wet",
+        json_schema_extra=roles(WET_ONLY),
     )
     loose_packing_version: Literal[LOOSE_PACKING_VERSIONS] = Field(
         1,
@@ -213,9 +229,13 @@ class Bed(Section):
 class Impact(Section):
     """The incident grain: launched above the surface at an angle, tracked until t_end."""
 
+    section_roles: ClassVar[tuple[str, ...]] = (NOT_BED,)
+
     incident_velocity_m_s: axis(Num, ge=0.01, le=100) = Field(
         description="launch speed V_in, m/s; at least 0.01, the slowest characteristic velocity a spring takes "
-        "(the largest V_in is the spring's own unless numerics.characteristic_velocity_m_s is given)")
+        "(the largest V_in is the spring's own unless numerics.characteristic_velocity_m_s is given)",
+        json_schema_extra=roles(RUNG_RESTRICTABLE),
+    )
     incident_angle_deg: axis(Num, gt=0, lt=90) = Field(
         11.5, description="launch angle below the horizontal, degrees"
     )
@@ -226,7 +246,7 @@ class Impact(Section):
         None, description="incident grain diameter, m; null means the mean diameter"
     )
     t_end_s: axis(Num, gt=0) = Field(0.05, description="simulated time after launch, s")
-    repeats: Whole = Field(ge=1, description="impacts per case, each at a seeded impact point")
+    repeats: Whole = Field(ge=1, description="impacts per case, each at a seeded impact point", json_schema_extra=roles(NOT_RUN, RUNG_RESTRICTABLE))
     target_window_diameters: axis(Num, ge=0) = Field(
         20.0, description="impact points are uniform within this window around the bed centre, in <d>"
     )
@@ -240,7 +260,8 @@ class Liquid(Section):
     """
 
     moisture: axis(Num, ge=0, le=0.3) = Field(
-        0.0, description="mass moisture content w, kg water per kg sand"
+        0.0, description="mass moisture content w, kg water per kg sand",
+        json_schema_extra=roles(RUNG_RESTRICTABLE),
     )
     model: Literal["easo", "washino"] = Field(
         "easo",
@@ -286,6 +307,8 @@ class Liquid(Section):
 class Numerics(Section):
     """Integration and stiffness settings: the price/accuracy knobs, recorded with every run."""
 
+    section_roles: ClassVar[tuple[str, ...]] = (RUNG,)
+
     stiffness_policy: Literal["paper", "reduced", "max_overlap"] = Field(
         "max_overlap",
         description="paper: the physical E; reduced: reduced_youngs_modulus_pa; "
@@ -302,15 +325,19 @@ class Numerics(Section):
         None, description="LIGGGHTS hooke characteristicVelocity, m/s; null: the sweep's largest V_in"
     )
     timestep_fraction: axis(Num, ge=0.001) = Field(
-        0.1, description="time step as a fraction of the smallest pair's contact time"
+        0.1, description="time step as a fraction of the smallest pair's contact time",
+        json_schema_extra=roles(NOT_BED),
     )
     neighbor_skin_diameters: axis(Num, gt=0, le=2) = Field(
-        0.2, description="neighbour-list skin, in <d>"
+        0.2, description="neighbour-list skin, in <d>",
+        json_schema_extra=roles(NOT_BED),
     )
 
 
 class Output(Section):
     """How often the impact writes what the analysis needs."""
+
+    section_roles: ClassVar[tuple[str, ...]] = (NOT_BED, RUNG)
 
     full_dump_interval_s: axis(Num, gt=0) = Field(
         5.0e-3, description="interval of snapshots of every grain, s"
@@ -338,6 +365,8 @@ class Analysis(Section):
     """Definitions of the splash observables (analysis/splash.py); defaults and meanings are
     analysis/definitions.py's."""
 
+    section_roles: ClassVar[tuple[str, ...]] = (NOT_BED, NOT_RUN)
+
     ejection_height_diameters: axis(Num, gt=0) = _definition("ejection_height_diameters")
     surface_window_diameters: axis(Num, gt=0) = _definition("surface_window_diameters")
     lift_height_diameters: axis(Num, gt=0) = _definition("lift_height_diameters")
@@ -351,6 +380,8 @@ class Analysis(Section):
 class Shortcuts(Section):
     """Modelling shortcuts; each is recorded with every run and its effect is measured."""
 
+    section_roles: ClassVar[tuple[str, ...]] = (RUNG,)
+
     geometry: Literal["monolayer", "disks"] = Field(
         "monolayer",
         description="monolayer: spheres whose centres stay in the plane y = 0 (x periodic, floor wall), "
@@ -362,11 +393,13 @@ class Shortcuts(Section):
         None,
         description="grains whose centre is deeper than this below the highest bed grain's are frozen "
         "during the impact (not integrated, no contacts among themselves), in <d>; null: no freezing",
+        json_schema_extra=roles(NOT_BED),
     )
     frozen_distance_diameters: axis(Num, gt=0) | None = Field(
         None,
         description="bed grains whose centre is farther than this from the impact point along x "
         "(periodic) are frozen during the impact, in <d>; null: no freezing by distance",
+        json_schema_extra=roles(NOT_BED),
     )
     frozen_shell_diameters: axis(Num, gt=0) | None = Field(
         None,
@@ -374,12 +407,14 @@ class Shortcuts(Section):
         "impact: deeper than the frozen depth plus this, or farther along x than the frozen distance plus "
         "this and deeper than this below the highest bed grain (the frozen surface stays for landing "
         "ejecta); frozen grains touch only mobile ones, so these touch nothing; null: all stay",
+        json_schema_extra=roles(NOT_BED),
     )
     flight: Literal["simulated", "closed_form"] = Field(
         "simulated",
         description="simulated: LIGGGHTS integrates the incident grain from its launch; closed_form: the "
         "free flight down to half a grain above the bed's highest grain is computed exactly (gravity "
         "only) and the simulation starts there, with t = 0 still the launch",
+        json_schema_extra=roles(NOT_BED),
     )
     sleep_after_impact_s: axis(Num, gt=0, le=1) | None = Field(
         None,
@@ -389,9 +424,12 @@ class Shortcuts(Section):
         "moves meets it as a rigid grain). The contacts it freezes are written first (dump.sleepers, with the "
         "sleepers' ids in dump.sleeperids), and the analysis adds them to every later contact snapshot: frozen "
         "grains do not move. The splash is over by then; the rest of t_end only lets it land. null: none sleep",
+        json_schema_extra=roles(NOT_BED),
     )
     sleep_speed_m_s: axis(Num, gt=0, le=1) = Field(
-        1.0e-3, description="speed (m/s) below which a grain in contact counts as at rest and falls asleep")
+        1.0e-3, description="speed (m/s) below which a grain in contact counts as at rest and falls asleep",
+        json_schema_extra=roles(NOT_BED),
+    )
     sleep_again_every_s: axis(Num, gt=0, le=1) | None = Field(
         None,
         description="after the first look, the grains still awake are looked at again every this many "
@@ -399,6 +437,7 @@ class Shortcuts(Section):
         "first (dump.sleepers and dump.sleeperids get one snapshot per look). A sleeper never wakes: "
         "LIGGGHTS drops the contact history of a pair it stops computing, so a woken pair would lose its "
         "liquid bridge. For a dry bed, which still rings at the first look. null: one look",
+        json_schema_extra=roles(NOT_BED),
     )
     wet_sleep_after_impact_s: axis(Num, gt=0, le=1) | None = Field(
         None,
@@ -406,20 +445,45 @@ class Shortcuts(Section):
         "after the incident grain reaches the surface: the liquid bridges' viscous force quiets a wet bed "
         "sooner than a dry one, which still rings at 10 ms. Dry runs never read it (their ids do not change "
         "with it). null: sleep_after_impact_s",
+        json_schema_extra=roles(NOT_BED, WET_ONLY),
     )
     wet_sleep_speed_m_s: axis(Num, gt=0, le=1) | None = Field(
         None,
         description="on a wet bed (w > 0), the speed below which a grain in contact falls asleep instead of "
         "sleep_speed_m_s, m/s. null: sleep_speed_m_s",
+        json_schema_extra=roles(NOT_BED, WET_ONLY),
     )
 
 
-RUNG_PHYSICAL_AXES = ("impact.incident_velocity_m_s", "liquid.moisture", "impact.repeats")
+SECTION_MODELS: dict[str, type[Section]] = {
+    "grains": Grains, "material": Material, "bed": Bed, "impact": Impact, "liquid": Liquid,
+    "numerics": Numerics, "output": Output, "analysis": Analysis, "shortcuts": Shortcuts}
+"""The blocks whose numeric fields form the run matrix, in the order they are listed in a point."""
+
+
+def field_roles(section: str, field: str) -> frozenset[str]:
+    """A setting's roles (campaign/roles.py): its own (on its Field) and its section's."""
+    model = SECTION_MODELS[section]
+    extra = model.model_fields[field].json_schema_extra
+    own = extra.get("roles", ()) if isinstance(extra, dict) else ()
+    return frozenset(model.section_roles) | frozenset(own)
+
+
+def fields_with(role: str, sections: tuple[str, ...] | None = None) -> tuple[tuple[str, str], ...]:
+    """Every (section, field) with `role`, in schema order; `sections` to look in those only."""
+    return tuple((s, f) for s, model in SECTION_MODELS.items() if sections is None or s in sections
+                 for f in model.model_fields if role in field_roles(s, f))
+
+
+def sections_with(role: str) -> tuple[str, ...]:
+    """The sections whose every field has `role` by the section's own declaration."""
+    return tuple(s for s, model in SECTION_MODELS.items() if role in model.section_roles)
+
+
+RUNG_PHYSICAL_AXES = tuple(f"{s}.{f}" for s, f in fields_with(RUNG_RESTRICTABLE))
 """Physical settings a convergence rung may restrict (to run an expensive rung on fewer points)."""
 
-RUNG_BED_FIELDS = ("settle_youngs_modulus_pa", "settle_characteristic_velocity_m_s", "settle_timestep_fraction",
-                   "relax_timestep_fraction", "relax_cooling_time_s", "relax_velocity_m_s", "wet_relax_velocity_m_s",
-                   "cooling_time_s", "drop_height_diameters", "drop_time_factor", "settle_velocity_m_s")
+RUNG_BED_FIELDS = tuple(f for _, f in fields_with(RUNG, ("bed",)))
 """Bed-preparation settings a rung may change: how a bed is made, not what it is made of."""
 
 
@@ -427,7 +491,10 @@ def is_rung_setting(key: str) -> bool:
     """A numerical setting (numerics, shortcuts, output, bed preparation): what rungs of a convergence
     ladder differ in, while the physical point (grains, material, impact, liquid) stays the same."""
     section, _, field = key.partition(".")
-    return section in ("numerics", "shortcuts", "output") or (section == "bed" and field in RUNG_BED_FIELDS)
+    model = SECTION_MODELS.get(section)
+    if model is None:
+        return False
+    return RUNG in model.section_roles or (field in model.model_fields and RUNG in field_roles(section, field))
 
 
 class Rung(Section):
@@ -503,7 +570,7 @@ class Sweep(Section):
         return self
 
 
-SECTIONS = ("grains", "material", "bed", "impact", "liquid", "numerics", "output", "analysis", "shortcuts")
+SECTIONS = tuple(SECTION_MODELS)
 """The blocks whose numeric fields form the run matrix, in the order they are listed in a point."""
 
 

@@ -6,6 +6,8 @@ import copy
 import csv
 import io
 
+import pytest
+
 from campaign.cli import main
 from campaign.plan import make_plan, point_id
 from campaign.spec import load_sweep, parse_sweep
@@ -114,3 +116,34 @@ def test_summary_keeps_extra_cases_apart_and_dry_rows_when_a_liquid_setting_is_s
     assert len(summary) == 3 and list(summary.impacts) == [2, 2, 2]
     assert "liquid.cohesion" in summary.columns and "liquid.surface_tension_n_m" not in summary.columns
     assert sorted(summary.n_ej_mean) == [1.5, 6.0, 11.0]
+
+
+def test_roles_declared_on_the_fields_give_the_planners_lists():
+    """The lists plan.py and the rung checks use come from the roles on the schema's fields
+    (campaign/roles.py); these were hand-kept lists before, and every run id depends on them."""
+    from campaign import plan, spec
+
+    assert set(plan.DRY_UNUSED_FIELDS) == {("bed", "wet_preparation"), ("bed", "wet_relax_velocity_m_s"),
+                                          ("shortcuts", "wet_sleep_after_impact_s"), ("shortcuts", "wet_sleep_speed_m_s")}
+    assert plan.BED_SECTIONS == ("grains", "material", "bed", "liquid", "numerics", "shortcuts")
+    assert plan.BED_EXCLUDED_FIELDS == {
+        ("bed", "count"), ("numerics", "timestep_fraction"), ("numerics", "neighbor_skin_diameters"),
+        *(("shortcuts", f) for f in ("frozen_depth_diameters", "frozen_distance_diameters", "frozen_shell_diameters",
+                                     "flight", "sleep_after_impact_s", "sleep_speed_m_s", "sleep_again_every_s",
+                                     "wet_sleep_after_impact_s", "wet_sleep_speed_m_s"))}
+    assert plan.RUN_EXCLUDED_FIELDS == {("impact", "repeats")} and plan.RUN_EXCLUDED_SECTIONS == {"analysis"}
+    assert set(plan.BASE_BED_UNUSED_FIELDS) == {"wet_preparation", "wet_relax_velocity_m_s", "relax_cooling_time_s",
+                                                "relax_velocity_m_s", "relax_timestep_fraction"}
+    assert set(spec.RUNG_PHYSICAL_AXES) == {"impact.incident_velocity_m_s", "liquid.moisture", "impact.repeats"}
+    assert set(spec.RUNG_BED_FIELDS) == {
+        "settle_youngs_modulus_pa", "settle_characteristic_velocity_m_s", "settle_timestep_fraction",
+        "relax_timestep_fraction", "relax_cooling_time_s", "relax_velocity_m_s", "wet_relax_velocity_m_s",
+        "cooling_time_s", "drop_height_diameters", "drop_time_factor", "settle_velocity_m_s"}
+    assert spec.is_rung_setting("output.full_dump_interval_s") and not spec.is_rung_setting("bed.length_diameters")
+
+
+def test_an_unknown_role_is_refused():
+    from campaign.roles import roles
+
+    with pytest.raises(ValueError, match="unknown role"):
+        roles("shapes_the_moon")
