@@ -6,7 +6,7 @@ SUDO    := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 JOBS    ?= $(shell nproc)
 NICE    ?= nice -n 19
 
-.PHONY: setup liggghts demo test test-fast coverage mutation inputs sweep bench validate reproduction clean slurm-up slurm-down converge faithful faithful-tables
+.PHONY: setup liggghts demo test test-fast coverage mutation inputs sweep bench validate reproduction clean slurm-up slurm-down docs converge faithful faithful-tables
 
 setup: liggghts $(VENV)/.installed
 
@@ -67,6 +67,18 @@ validate: setup
 reproduction: setup
 	$(BIN)/python -m studies.reproduction --monolayer runs/dun2022 --disks runs/dun2022_disks \
 	  --bond-scan runs/bond_scan --out docs/reproduction.md
+
+# the README's splash definitions block, from the observables' registry (analysis/observables/), and
+# docs/tables.md, the tables' data dictionary, from the columns.csv that `campaign report` writes for the
+# smoke sweep (a few seconds of LIGGGHTS).
+DOCS_WS := runs/docs_smoke
+docs: setup
+	mkdir -p runs
+	$(BIN)/python -m analysis.observables > runs/splash_definitions.md
+	$(BIN)/python scripts/splice_block.py README.md splash_definitions runs/splash_definitions.md
+	$(BIN)/campaign run sweeps/smoke.yaml -j $(JOBS) --workspace $(DOCS_WS)
+	$(BIN)/campaign report sweeps/smoke.yaml --workspace $(DOCS_WS) --tables-only
+	$(BIN)/python -m analysis.datadict $(DOCS_WS)/tables/columns.csv > docs/tables.md
 
 bench: setup
 	$(BIN)/python -m benchmarks.run

@@ -20,13 +20,10 @@ from collections.abc import Iterable
 import numpy as np
 import pandas as pd
 
+from .observables import names
 from .stats import t_quantile_95
 
-CONVERGENCE_OBSERVABLES = ["e_r", "n_ej", "v_ej_launch", "v_ej_all_left", "v_ej_t_end", "energy_ratio",
-                           "ke_end_j", "ke_end_incident_j", "ke_end_airborne_j", "ke_end_bed_j",
-                           "crater_area_m2", "crater_excavated_area_m2", "compression_total_n",
-                           "tension_total_n", "compression_near_crater_n", "tension_near_crater_n",
-                           "tension_chain_mean_grains"]
+CONVERGENCE_OBSERVABLES = names("convergence")
 """The splash numbers a numerical setting must not move: restitution, ejecta count, each reading of
 the ejection speed, the energy ratio P, the kinetic energy left at t_end and its three parts (the
 incident grain's, the grains' in flight, the bed's: which of them a bias in E_end comes from), the

@@ -16,13 +16,10 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter
 
 from .convergence import TOLERANCE
+from .observables import REGISTRY
 
-LABELS = {"e_r": "e_r", "n_ej": "N_ej", "v_ej_launch": "V_ej (launch)", "v_ej_all_left": "V_ej (all left)",
-          "v_ej_t_end": "V_ej (t_end)", "energy_ratio": "P", "ke_end_j": "E_end", "ke_end_incident_j": "E_end (incident grain)",
-          "ke_end_airborne_j": "E_end (grains in flight)", "ke_end_bed_j": "E_end (the bed)", "crater_area_m2": "crater area",
-          "crater_excavated_area_m2": "excavated area", "compression_total_n": "compression (sum)",
-          "tension_total_n": "tension (sum)", "compression_near_crater_n": "compression under the crater",
-          "tension_near_crater_n": "tension under the crater", "tension_chain_mean_grains": "tension chain length"}
+LABELS = {name: o.label for name, o in REGISTRY.items()}
+"""Panel titles: each observable's label (analysis/observables/)."""
 
 
 def cost_tick_subs(costs: pd.Series) -> tuple[float, ...]:

@@ -15,13 +15,11 @@ import math
 import pandas as pd
 
 from .convergence import TOLERANCE
+from .observables import get, names
+from .observables.base import DIMENSIONLESS
 
-HEADLINE_OBSERVABLES = {
-    "e_r": ("e_r", ""), "n_ej": ("N_ej", ""), "v_ej_launch": ("V_ej launch", "m/s"), "energy_ratio": ("P", ""),
-    "ke_end_j": ("E_end", "J"), "crater_excavated_area_m2": ("excavated area", "m2"),
-    "compression_near_crater_n": ("compression under the crater", "N"),
-    "tension_near_crater_n": ("tension under the crater", "N"),
-}
+HEADLINE_OBSERVABLES = {name: (get(name).label, "" if get(name).unit == DIMENSIONLESS else get(name).unit)
+                        for name in names("headline")}
 """Observable -> (column title, SI unit of the reference mean): restitution, ejecta count and launch
 speed, the energy ratio and the kinetic energy left at t_end, the crater, and the force network where
 every rung integrates every grain (the whole-bed sums are not comparable under frozen grains,

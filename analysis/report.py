@@ -32,6 +32,7 @@ from markupsafe import Markup
 from .convergence import TOLERANCE
 from .figures import FIGURE_FILES, META_FILE, draw_all, extra_axes, fmt_ms
 from .files import FIGURES, STATUS, SWEEP, TABLES, atomic_write_text, impacts_dir, read_json
+from .observables import get, names
 from .tables import MIN_VALUES_FOR_INTERVAL, read_table
 
 __all__ = ["write_report", "render_report", "report_context", "summary_display_table", "claims_rows",
@@ -40,13 +41,8 @@ __all__ = ["write_report", "render_report", "report_context", "summary_display_t
 TEMPLATE_DIR = Path(__file__).with_name("templates")
 TEMPLATE = "report.html.j2"
 
-#: Observables of the summary table: (column prefix, header with unit).
-_OBS_COLUMNS: list[tuple[str, str]] = [
-    ("energy_ratio", "P = E_in / E_end (–)"),
-    ("e_r", "e_r (–)"),
-    ("n_ej", "N_ej (grains)"),
-    ("v_ej", "V_ej (m/s)"),
-]
+#: Observables of the summary table: (column prefix, header with unit), those shown in "report".
+_OBS_COLUMNS: list[tuple[str, str]] = [(name, get(name).header(long=True)) for name in names("report")]
 
 _BARS = ("Markers: mean over the repeats; bars: 95% confidence interval of the mean; open markers without "
          f"a bar: no interval (fewer than {MIN_VALUES_FOR_INTERVAL} values).")

@@ -14,16 +14,20 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from .datadict import dictionary
 from .files import DONE, SPLASH, STATEPOINT, STATUS, atomic_write_with, read_json
+from .observables import names
 from .stats import t_quantiles_95
 
-OBSERVABLES = ["e_r", "n_ej", "v_ej", "energy_ratio"]
-"""The paper's per-impact numbers (its Figures 7-10), summarised first and printed."""
+OBSERVABLES = names("paper")
+"""The paper's per-impact numbers (its Figures 7-10), summarised first and printed (analysis/observables/)."""
 
-MORE_OBSERVABLES = ["rebounded", "n_left", "n_returned", "n_pulled_back", "v_ej_launch", "v_ej_all_left", "v_ej_t_end",
-                    "rebound_angle_deg", "ejection_angle_deg", "crater_width_m", "crater_depth_m",
-                    "crater_area_m2", "crater_excavated_area_m2", "n_compression", "n_tension", "tension_chain_mean_grains", "bond_number"]
-"""Further per-impact numbers summarised per case (ejecta readings, crater, contact network)."""
+MORE_OBSERVABLES = [o for o in names("summary") if o not in OBSERVABLES] + ["bond_number"]
+"""Further per-impact numbers summarised per case (ejecta readings, crater, contact network): the
+observables shown in "summary", and the bed's Bond number (a setting of the run, not a measurement)."""
+
+COLUMNS_TABLE = "columns"
+"""The data dictionary of the tables write_tables writes: tables/columns.csv."""
 
 KEY_COLUMNS = ["case_id", "run_id", "incident_velocity", "moisture", "repeat", "bed_id"]
 
@@ -198,13 +202,15 @@ def summary_table(runs: pd.DataFrame) -> pd.DataFrame:
 def write_tables(run_dirs: list[Path], tables_dir: Path, bed_dirs: list[Path] | None = None,
                  planned: Planned = None) -> dict[str, pd.DataFrame]:
     """runs, ejecta, summary, energy (kinetic energy over time) and beds, each as .csv and .parquet,
-    by rename."""
+    by rename; and their data dictionary, columns.csv (analysis/datadict.py)."""
     tables_dir.mkdir(parents=True, exist_ok=True)
     runs = runs_table(run_dirs, planned)
     tables = {"runs": runs, "ejecta": ejecta_rows(run_dirs, planned), "summary": summary_table(runs),
               "energy": energy_rows(run_dirs, planned), "beds": beds_table(bed_dirs or [])}
     for name, frame in tables.items():
         write_frame(frame, tables_dir, name)
+    columns = dictionary(tables)
+    atomic_write_with(Path(tables_dir) / f"{COLUMNS_TABLE}.csv", lambda tmp: columns.to_csv(tmp, index=False))
     return tables
 
 

@@ -25,11 +25,12 @@ from pathlib import Path
 import pandas as pd
 from scipy.stats import f as f_distribution
 
+from analysis.observables import get
 from analysis.tables import read_table
 from studies import emit
 
-OBSERVABLES = {"e_r": "e_r", "n_ej": "N_ej", "v_ej_launch": "V_ej launch (m/s)",
-               "crater_area_m2": "crater area (m2)", "energy_ratio": "energy ratio"}
+OBSERVABLES = {name: get(name).label for name in ("e_r", "n_ej", "v_ej_launch", "crater_area_m2", "energy_ratio")}
+"""The splash numbers whose spread is split between beds and impact points: column -> label."""
 CASE = ["incident_velocity", "moisture"]
 
 

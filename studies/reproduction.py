@@ -49,6 +49,7 @@ from analysis.experiments import experiments_table
 from analysis.figures import FIGURE_FILES
 from analysis.figures.summary import extra_axes
 from analysis.files import BEDS, DONE, FIGURES, HISTORY, SWEEP, TABLES, atomic_write_text, read_status
+from analysis.observables import get
 from analysis.tables import MIN_VALUES_FOR_INTERVAL, read_table
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -61,12 +62,10 @@ MAX_TOTAL_BYTES = 2_000_000
 """The copied PNGs are committed with the document: a budget keeps the repository small."""
 
 BOND_COLUMN = "liquid.target_bond_number"
-DIFF_OBSERVABLES = {"n_ej": "ΔN_ej (grains)", "e_r": "Δe_r (–)", "v_ej_launch": "ΔV_ej launch (m/s)",
-                    "energy_ratio": "ΔP (–)"}
+DIFF_OBSERVABLES = {name: "Δ" + get(name).header() for name in ("n_ej", "e_r", "v_ej_launch", "energy_ratio")}
 """The Bond scan's paired wet-minus-dry differences: runs-table column -> header."""
 
-RESULT_OBSERVABLES = {"e_r": "e_r (–)", "n_ej": "N_ej (grains)", "v_ej_launch": "V_ej launch (m/s)",
-                      "energy_ratio": "P (–)"}
+RESULT_OBSERVABLES = {name: get(name).header() for name in ("e_r", "n_ej", "v_ej_launch", "energy_ratio")}
 """The key results per case: summary-table column prefix -> header."""
 
 MOISTURE_CLAIM = re.compile(r"_w(_|$)|wet|pulled_back|tension_chains|crater")

@@ -22,6 +22,7 @@ from matplotlib.lines import Line2D
 from matplotlib.transforms import offset_copy
 
 from ..constants import G_M_S2
+from ..observables import Plot, get, names
 from ..tables import MIN_VALUES_FOR_INTERVAL
 from .style import SERIES_COLOURS, SERIES_MARKERS, finite, fmt_w, message_axes, new_figure, save, styled
 
@@ -46,37 +47,8 @@ STAT_SUFFIXES = ("_mean", "_std", "_sem", "_ci95_low", "_ci95_high", "_count")
 OPEN_MARKER_NOTE = f"open: no interval\n(fewer than {MIN_VALUES_FOR_INTERVAL} values)"
 
 
-@dataclass(frozen=True)
-class _ObsSpec:
-    ylabel: str
-    title: str
-    zero_baseline: bool  # y axis from 0 (counts, speeds); else autoscaled, never below 0
-    reference: tuple[float, str] | None = None
-
-
-_OBS: dict[str, _ObsSpec] = {
-    "energy_ratio": _ObsSpec(
-        r"energy ratio $P = E_{kin,\,before} / E_{kin,\,after}$  (–)",
-        r"Fig. 7 analogue: energy ratio $P = m_{in}V_{in}^2\,/\,\Sigma_i\, m_i V_i^2$ (all grains, at the end)",
-        zero_baseline=False,
-        reference=(1.0, "P = 1 (no dissipation)"),
-    ),
-    "e_r": _ObsSpec(
-        r"restitution coefficient $e_r$  (–)",
-        "Fig. 8 analogue: restitution coefficient of the incident grain",
-        zero_baseline=False,
-    ),
-    "v_ej": _ObsSpec(
-        r"mean ejection speed $V_{ej}$  (m/s)",
-        "Fig. 9 analogue: mean speed of the ejected grains",
-        zero_baseline=True,
-    ),
-    "n_ej": _ObsSpec(
-        r"ejected grains per impact $N_{ej}$  (–)",
-        "Fig. 10 analogue: number of ejected grains",
-        zero_baseline=True,
-    ),
-}
+_OBS: dict[str, Plot] = {name: get(name).plot for name in names("figures")}
+"""How each observable shown in "figures" is drawn (analysis/observables/)."""
 
 
 @dataclass(frozen=True)
@@ -215,7 +187,7 @@ def _legend(ax, handles: list, extra: list[str]) -> None:
               frameon=False)
 
 
-def _y_limits(ax, s: pd.DataFrame, spec: _ObsSpec) -> list:
+def _y_limits(ax, s: pd.DataFrame, spec: Plot) -> list:
     """From 0 for counts and speeds (or when autoscale dips below 0 without need); the reference
     line (P = 1) when the data come near it.  Returns its legend handle, if drawn."""
     low = np.where(np.isfinite(s["_lo"]), s["_lo"], s["_mean"])
@@ -246,7 +218,7 @@ def draw_vs_velocity(ax, summary: pd.DataFrame | None, obs: str, *, d_mean_m: fl
     the module docstring for markers and bars); lines of different w are shifted sideways a
     little so that their bars do not hide each other.  With ``d_mean_m`` a top axis gives
     V_in / sqrt(g <d>).  Returns what was drawn per line (empty: nothing to draw)."""
-    spec = _OBS.get(obs, _ObsSpec(obs, obs, zero_baseline=False))
+    spec = _OBS.get(obs, Plot(obs, obs, zero_baseline=False))
     ax.set_xlabel(r"incident speed $V_{in}$  (m/s)")
     ax.set_ylabel(ylabel or spec.ylabel)
     if summary is None or summary.empty or not {"incident_velocity", "moisture", f"{obs}_mean"} <= set(summary):
@@ -285,7 +257,7 @@ def plot_vs_velocity(
     interval of the mean over the repeats, as the paper shows the spread of its 10 repeats in
     Figs. 8-10; open markers: no interval (fewer than 3 values).  When the summary has other
     swept settings besides V_in and w, each combination is its own line."""
-    spec = _OBS.get(obs, _ObsSpec(obs, obs, zero_baseline=False))
+    spec = _OBS.get(obs, Plot(obs, obs, zero_baseline=False))
     extra = extra_axes(summary) if summary is not None and len(summary) else []
     lines = summary.groupby(["moisture"] + extra, dropna=False).ngroups if extra else 0
     with styled():

@@ -14,6 +14,7 @@ docstring of analysis/splash.py and the tables' data dictionary read their obser
 
 from __future__ import annotations
 
+import textwrap
 from typing import Any
 
 from ..definitions import definitions
@@ -61,9 +62,10 @@ def definitions_markdown() -> str:
     """The README's splash definitions block (and analysis/splash.py's docstring): each family's paragraph
     with the analysis settings' defaults filled in, then every column with its unit and definition."""
     defaults = definitions()
-    lines = [f"- **{family.title}**: {family.paragraph(defaults)}" for family in FAMILIES]
+    lines = [textwrap.fill(f"- **{family.title}**: {family.paragraph(defaults)}", width=105, subsequent_indent="  ",
+                           break_on_hyphens=False, break_long_words=False) for family in FAMILIES]
     lines += ["", "| column | unit | definition | shown in |", "|---|---|---|---|"]
     for o in REGISTRY.values():
         shown = ", ".join(p for p in SHOWN if p in o.shown) or "runs table"
-        lines.append(f"| `{o.name}` | {o.unit} | {o.definition} | {shown} |")
+        lines.append(f"| `{o.name}` | {o.unit} | {o.definition.replace('|', chr(92) + '|')} | {shown} |")
     return "\n".join(lines) + "\n"

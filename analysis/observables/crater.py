@@ -50,7 +50,7 @@ def excavated_area_m2(before: SurfaceProfile, after: SurfaceProfile, target_x_m:
 class Crater(Family):
     title = "Crater"
     text = (
-        "Surface profiles before (first snapshot) and after (last snapshot, grains still above h_lift left "
+        "surface profiles before (first snapshot) and after (last snapshot, grains still above h_lift left "
         "out), on the window `analysis.crater_window_diameters` ({crater_window_diameters:g} <d>); the crater "
         "is the connected stretch around the impact point where the surface fell by more than "
         "`analysis.crater_depth_diameters` ({crater_depth_diameters:g} <d>): its width, depth (largest fall) "

@@ -19,6 +19,18 @@ EJECTA_COLUMNS = ["id", "diameter_m", "ejection_time_s", "ejection_speed_m_s", "
                   "max_height_m", "left_time_s", "left_speed_m_s", "ejected", "returned", "return_time_s",
                   "pulled_back", "speed_t_end_m_s"]
 
+EJECTA_GRAIN_COLUMNS = {
+    "id": ("", "the grain's LIGGGHTS id"), "diameter_m": ("m", "the grain's diameter"),
+    "ejection_time_s": ("s", "when it cleared h_ej above z_s, moving up; NaN if never"),
+    "ejection_speed_m_s": ("m/s", "its speed there"), "ejection_angle_deg": ("deg", "its angle above the horizontal there"),
+    "max_height_m": ("m", "its highest centre above z_s"), "left_time_s": ("s", "when it left the surface (cleared h_lift)"),
+    "left_speed_m_s": ("m/s", "its speed then"), "ejected": ("1", "whether it cleared h_ej"),
+    "returned": ("1", "whether it was back below h_lift by t_end"), "return_time_s": ("s", "when it came back; NaN if not"),
+    "pulled_back": ("1", "whether it came back sooner than 0.8 of its free flight 2 vz/g"),
+    "speed_t_end_m_s": ("m/s", "its speed at t_end"),
+}
+"""The per-grain columns of tables/ejecta: (unit, definition)."""
+
 PULL_BACK_FRACTION = 0.8
 """A grain back below h_lift sooner than this fraction of its free flight (2 vz/g from the moment
 it left) was pulled back: by a liquid bridge (or a collision), not by gravity alone."""
@@ -126,7 +138,7 @@ def _count(name: str, label: str, definition: str, *shown: str, **more: Any):
 class Ejecta(Family):
     title = "Ejecta"
     text = (
-        "A bed grain has *left the surface* at the first sample (every `output.motion_dump_interval_s`) where "
+        "a bed grain has *left the surface* at the first sample (every `output.motion_dump_interval_s`) where "
         "its centre is more than h_lift = `analysis.lift_height_diameters` ({lift_height_diameters:g} <d>) "
         "above z_s at its current x while it moves up; it is *ejected* at the first sample where its centre "
         "is more than h_ej above z_s while it moves up. Its ejection speed and angle are taken at that sample "

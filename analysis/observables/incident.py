@@ -50,7 +50,7 @@ def incident_stats(track: pd.DataFrame, surface: SurfaceProfile, launch: dict[st
 class IncidentGrain(Family):
     title = "Incident grain"
     text = (
-        "Contact starts at the first sample whose velocity departs from the drag-free flight by more than "
+        "contact starts at the first sample whose velocity departs from the drag-free flight by more than "
         "1% of V_in; the impact velocity is the last sample before it. The grain has *left the bed* at the "
         "first later sample where its centre is more than h_ej = `analysis.ejection_height_diameters` "
         "({ejection_height_diameters:g} <d>) above z_s at its x and it moves up; its speed and angle there "

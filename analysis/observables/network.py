@@ -36,7 +36,7 @@ def _force(name: str, label: str, definition: str, *shown: str):
 class ForceNetwork(Family):
     title = "Contact network"
     text = (
-        "Per-contact dump at the last snapshot: the normal force projected on the line of centres, > 0 "
+        "the per-contact dump at the last snapshot: the normal force projected on the line of centres, > 0 "
         "compression, < 0 tension (liquid bridges, also between grains that do not touch: "
         "`n_bridges_apart`; in a dry bed the only \"tension\" is the dashpot pulling while a contact "
         "unloads); counts, total and mean magnitude of each; tension chains are connected clusters of "
