@@ -66,6 +66,7 @@ def test_places_are_checked():
 def test_the_lists_are_the_registry():
     assert tables.OBSERVABLES == ["e_r", "n_ej", "v_ej", "energy_ratio"]
     assert set(names("summary")) - set(tables.OBSERVABLES) <= set(tables.MORE_OBSERVABLES)
+    assert {"ke_end_incident_j", "ke_end_airborne_j", "ke_end_bed_j"} <= set(tables.MORE_OBSERVABLES)
     assert convergence.CONVERGENCE_OBSERVABLES == names("convergence")
     assert list(convergence_summary.HEADLINE_OBSERVABLES) == names("headline")
     assert [o for o, _ in report._OBS_COLUMNS] == names("report")

@@ -50,7 +50,7 @@ def rest_speed_m_s(statepoint: dict[str, Any]) -> float | None:
 
 
 def _part(name: str, label: str, definition: str):
-    return observable(name, "J", label, definition, "convergence")
+    return observable(name, "J", label, definition, "summary", "convergence")
 
 
 class Energy(Family):
