@@ -144,3 +144,36 @@ def test_measure_is_the_families_in_order(tmp_path):
 
 def test_plot_spec_is_the_figures_one():
     assert isinstance(get("energy_ratio").plot, Plot) and get("energy_ratio").plot.reference[0] == 1.0
+
+
+def _ejecta_of(ctx, returned, pulled_back):
+    from analysis.observables.ejecta import EJECTA_COLUMNS
+
+    n = len(returned)
+    table = pd.DataFrame({c: np.full(n, 0.1) for c in EJECTA_COLUMNS})
+    table["ejected"], table["returned"], table["pulled_back"] = True, returned, pulled_back
+    ctx.memo("ejecta", lambda: table)
+
+
+def test_returned_fraction_is_returned_over_left(tmp_path):
+    """Two of four came back, one of them pulled back: 1/2, neither 1/4 nor 1/1."""
+    from analysis.observables import ImpactContext
+    from analysis.observables.ejecta import Ejecta
+
+    ctx = ImpactContext(make_run(tmp_path))
+    _ejecta_of(ctx, [True, True, False, False], [True, False, False, False])
+    out = Ejecta().values(ctx)
+    assert (out["n_left"], out["n_returned"], out["n_pulled_back"]) == (4, 2, 1)
+    assert out["returned_fraction"] == 0.5
+    assert "returned_fraction" in tables.MORE_OBSERVABLES and get("returned_fraction").unit == "1"
+
+
+def test_returned_fraction_is_nan_when_none_left(tmp_path):
+    from analysis.observables import ImpactContext
+    from analysis.observables.ejecta import Ejecta
+
+    ctx = ImpactContext(make_run(tmp_path))
+    _ejecta_of(ctx, [], [])
+    out = Ejecta().values(ctx)
+    assert out["n_left"] == 0 and math.isnan(out["returned_fraction"])
+    assert splash.analyse_impact(ctx.run_dir)["returned_fraction"] == 0.0  # the scene: 1 left, none back

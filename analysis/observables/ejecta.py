@@ -176,6 +176,9 @@ class Ejecta(Family):
                    "summary", "convergence"),
         observable("ejection_angle_deg", "deg", "ejection angle",
                    "mean angle above the horizontal of the ejected grains as they cleared h_ej", "summary"),
+        observable("returned_fraction", DIMENSIONLESS, "returned fraction",
+                   "n_returned / n_left: of the grains that left the surface, the fraction back below h_lift by "
+                   "t_end (pulled back or fallen); NaN when none left", "summary"),
     )
 
     @staticmethod
@@ -185,4 +188,6 @@ class Ejecta(Family):
                                                        ctx.h_lift_m, ctx.last))
 
     def compute(self, ctx: ImpactContext) -> dict[str, Any]:
-        return ejection_summary(self.table(ctx), ctx.definitions["ejection_speed_definition"])
+        out = ejection_summary(self.table(ctx), ctx.definitions["ejection_speed_definition"])
+        out["returned_fraction"] = out["n_returned"] / out["n_left"] if out["n_left"] else math.nan
+        return out
