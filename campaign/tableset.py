@@ -30,7 +30,8 @@ from .checksums import file_record
 
 MANIFEST = "generation.json"
 
-CAMPAIGN_TABLES = ("runs", "ejecta", "summary", "energy", "beds", "claims", "experiments", "splash_functions")
+CAMPAIGN_TABLES = ("runs", "ejecta", "summary", "energy", "beds", "claims", "experiments", "splash_functions",
+                   "columns")
 """What `campaign run` and `campaign report` write: a generation of theirs replaces all of these (one
 it did not write, e.g. claims after `campaign run`, is dropped rather than left beside newer runs)."""
 
