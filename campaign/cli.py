@@ -20,6 +20,8 @@ from .errors import EXIT_ENVIRONMENT, EXIT_INTERRUPTED, CampaignError, SpecError
 
 
 def _parser() -> argparse.ArgumentParser:
+    from .executors.registry import add_executor_arguments
+
     p = argparse.ArgumentParser(prog="campaign", description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="command", required=True)
 
@@ -34,8 +36,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
                      help="LIGGGHTS processes at a time (default: number of cores)")
     run.add_argument("--dry-run", action="store_true", help="validate and render what can be rendered; run nothing")
-    _executor_arguments(run, "campaign report")
-    one = with_sweep("run-one", "run one bed or impact of the plan (what a SLURM array task calls)")
+    add_executor_arguments(run, "campaign report")
+    one = with_sweep("run-one", "run one bed or impact of the plan (what a scheduler's array task calls)")
     which = one.add_mutually_exclusive_group(required=True)
     which.add_argument("--bed", metavar="ID", help="bed id (`campaign status` lists them)")
     which.add_argument("--impact", metavar="ID", help="impact run id (`campaign plan` lists them)")
@@ -66,32 +68,12 @@ def _parser() -> argparse.ArgumentParser:
                       help="finished impacts of an earlier study (its tables/convergence_runs.csv, e.g. from "
                       "another machine): used for the runs of the same id this workspace has not finished, "
                       "which are then not run; repeatable")
-    _executor_arguments(conv, "campaign converge --no-run")
+    add_executor_arguments(conv, "campaign converge --no-run")
     conv.add_argument("--reference", metavar="RUNG", default=None,
                       help="compare with this rung where the sweep compares with the faithful one (when the "
                       "faithful rung could not be afforded, the stiffest rung that ran); rungs with their own "
                       "compare_to keep it")
     return p
-
-
-def _executor_arguments(sp: argparse.ArgumentParser, tables: str) -> None:
-    """Where the runs go: this machine, or SLURM job arrays (`campaign run` and `campaign converge`)."""
-    sp.add_argument("--executor", choices=["local", "slurm"], default="local",
-                    help="local: LIGGGHTS processes on this machine (default); slurm: write SLURM job arrays "
-                    f"into <workspace>/slurm/ (and submit them with --submit); then `{tables}` builds the tables")
-    sp.add_argument("--submit", action="store_true", help="with --executor slurm: submit the arrays (needs sbatch)")
-    sp.add_argument("--slurm-partition", metavar="P", default=None, help="partition of every array task")
-    sp.add_argument("--slurm-time", metavar="HH:MM:SS", default=None, help="time limit of one array task")
-    sp.add_argument("--slurm-account", metavar="A", default=None, help="account charged for the tasks")
-    sp.add_argument("--slurm-cpus", metavar="N", type=int, default=None,
-                    help="CPUs per array task (default 1: LIGGGHTS runs as one serial process)")
-    sp.add_argument("--slurm-throttle", metavar="N", type=int, default=None,
-                    help="at most N tasks of each array at once (sbatch --array=...%%N)")
-    sp.add_argument("--slurm-max-array-size", metavar="N", type=int, default=None,
-                    help="the cluster's MaxArraySize (default: `scontrol show config`, else 1001); "
-                    "larger arrays are split into parts")
-    sp.add_argument("--wait", action="store_true",
-                    help="with --submit: follow the jobs to the end, then build the tables (exit codes as a local run)")
 
 
 def _interrupt(signum, frame):

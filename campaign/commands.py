@@ -29,7 +29,6 @@ from .binary import liggghts_path
 from .checksums import file_record
 from .errors import EXIT_OK, EXIT_RUN_FAILED, BinaryMissing, UsageError, WorkspaceBusy
 from .executors.base import CampaignOutcome, Executor, preflight
-from .executors.local import LocalExecutor
 from .integrity import damage, is_done, planned_record, splash_problem, tableable
 from .plan import Plan
 from .render import require_templates, template_hash
@@ -87,31 +86,14 @@ def build_tables(plan: Plan, ws: Workspace, out: Path) -> Tables:
     return Tables(frames, {**left_out, **{f"bed {k}": v for k, v in beds_left_out.items()}})
 
 
-SLURM_FLAGS = ("slurm_partition", "slurm_time", "slurm_account", "slurm_cpus", "slurm_throttle",
-               "slurm_max_array_size")
-
-
 def executor_for(args: argparse.Namespace, tables_command: str = "report") -> Executor:
-    """The executor the command line asks for; SLURM flags without --executor slurm are refused.
-    `tables_command` is what builds the tables once SLURM's jobs are done (printed as the next step)."""
+    """The executor the command line asks for (executors/registry.py); `tables_command` is what builds
+    the tables once a scheduler's jobs are done (printed as the next step)."""
+    from .executors.registry import executor_for as registered
+
     if args.jobs < 1:
         raise UsageError("-j/--jobs must be at least 1")
-    given = [f"--{k.replace('_', '-')}" for k in SLURM_FLAGS if getattr(args, k) is not None]
-    given += ["--submit"] if args.submit else []
-    given += ["--wait"] if args.wait else []
-    if args.executor != "slurm":
-        if given:
-            raise UsageError(f"{', '.join(given)} {'need' if len(given) > 1 else 'needs'} --executor slurm")
-        return LocalExecutor(jobs=args.jobs)
-    from .executors.slurm import SlurmExecutor, SlurmOptions
-
-    if args.wait and not args.submit:
-        raise UsageError("--wait follows submitted jobs: it needs --submit")
-    options = SlurmOptions(partition=args.slurm_partition, time=args.slurm_time, account=args.slurm_account,
-                           cpus=1 if args.slurm_cpus is None else args.slurm_cpus, throttle=args.slurm_throttle,
-                           max_array_size=args.slurm_max_array_size)
-    return SlurmExecutor(sweep_file=args.sweep, options=options, submit=args.submit, wait=args.wait,
-                         tables_command=tables_command)
+    return registered(args, args.sweep, tables_command)
 
 
 def cmd_run(plan: Plan, root: Path, args: argparse.Namespace) -> int:
@@ -120,7 +102,7 @@ def cmd_run(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     require_templates()
     if args.dry_run:
         return _dry_run(plan, ws)
-    if isinstance(executor, LocalExecutor):
+    if executor.in_process:
         liggghts_path()
         return _run_here(plan, ws, executor, args)
     outcome = executor.run(plan, ws)
@@ -259,12 +241,12 @@ def cmd_converge(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     if not args.no_run:
         print(f"convergence study: running {len(selected.rungs)} of {len(study.rungs)} rungs, "
               f"{len(todo.impacts)} impacts on {len(todo.beds)} beds", file=sys.stderr)
-    if not args.no_run and not isinstance(executor, LocalExecutor):
+    if not args.no_run and not executor.in_process:
         outcome = executor.run(todo, ws)  # the arrays take the workspace's lock themselves
         if not outcome.finished:
             return EXIT_OK
     with ws.lock():
-        if not args.no_run and isinstance(executor, LocalExecutor):
+        if not args.no_run and executor.in_process:
             liggghts_path()
             atomic_write_json(root / SWEEP, plan.sweep.model_dump())
             outcome = executor.run(todo, ws)
@@ -281,7 +263,7 @@ def cmd_converge(plan: Plan, root: Path, args: argparse.Namespace) -> int:
 
 def cmd_run_one(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     from .converge import runnable_plan
-    from .executors.slurm import run_one
+    from .executors.run_one import run_one
 
     require_templates()
     return run_one(runnable_plan(plan.sweep), Workspace(root), bed_id=args.bed, impact_id=args.impact)

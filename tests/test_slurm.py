@@ -19,7 +19,10 @@ import pytest
 
 from campaign.cli import main
 from campaign.errors import WorkspaceBusy
-from campaign.executors.slurm import ARRAYS, SlurmExecutor, SlurmOptions, run_one
+from campaign.executors.arrays import ARRAYS
+from campaign.executors.batch import BatchExecutor
+from campaign.executors.run_one import run_one
+from campaign.executors.slurm import SlurmScheduler, SlurmSettings
 from campaign.plan import make_plan
 from campaign.spec import load_sweep, read_yaml
 from campaign.workspace import Workspace
@@ -102,7 +105,8 @@ def test_ids_files_are_the_unfinished_runs_of_the_plan(tmp_path, plan):
     assert json.loads((ws / "sweep.json").read_text())["name"] == "smoke"
 
 
-def test_done_runs_are_left_out(tmp_path, plan, capsys):
+def test_done_runs_are_left_out(tmp_path, plan, capsys, monkeypatch):
+    monkeypatch.setattr("campaign.integrity.damage", lambda ws, run: None)  # done by status alone: no outputs here
     ws = tmp_path / "ws"
     assert slurm_run(ws) == 0
     dry_bed = next(b for b in plan.beds if b.parent is None)
@@ -123,7 +127,7 @@ def test_done_runs_are_left_out(tmp_path, plan, capsys):
     for run in plan.impacts:
         mark_done(Workspace(ws).impact_dir(run.id))
     capsys.readouterr()
-    assert slurm_run(ws) == 0
+    assert slurm_run(ws) == 1  # all done: the tables follow, and leave out these runs that made no dumps
     assert "nothing to submit" in capsys.readouterr().out
     assert sorted(p.name for p in folder.iterdir()) == ["logs", "sweep.yaml"]
 
@@ -185,9 +189,9 @@ def test_slurm_options_need_the_slurm_executor(tmp_path, capsys):
 
 
 def test_options_are_validated_in_the_library():
-    assert SlurmOptions(partition="short,long", time="1-12:00:00", account="geo_1", cpus=2).problems() == []
-    assert len(SlurmOptions(partition="", time="12:00", account="-x", cpus=True).problems()) == 4
-    assert len(SlurmOptions(partition="short\n", time="01:00:00\n", account="geo\n").problems()) == 3
+    assert SlurmSettings(partition="short,long", time="1-12:00:00", account="geo_1", cpus=2).problems() == []
+    assert len(SlurmSettings(partition="", time="12:00", account="-x", cpus=True).problems()) == 4
+    assert len(SlurmSettings(partition="short\n", time="01:00:00\n", account="geo\n").problems()) == 3
 
 
 def test_workspace_path_is_quoted_or_refused(tmp_path, plan, capsys):
@@ -252,7 +256,7 @@ def test_run_one_waits_for_no_local_campaign(tmp_path, plan):
 
 def test_slurm_run_refuses_while_a_local_campaign_runs(tmp_path, plan):
     ws = Workspace(tmp_path / "ws")
-    executor = SlurmExecutor(sweep_file=SMOKE, out=io.StringIO(), err=io.StringIO())
+    executor = BatchExecutor(SlurmScheduler(), sweep_file=SMOKE, out=io.StringIO(), err=io.StringIO())
     with ws.lock(), pytest.raises(WorkspaceBusy, match="is using this workspace") as err:
         executor.run(plan, ws)
     assert err.value.exit_code == 3

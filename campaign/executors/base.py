@@ -1,9 +1,10 @@
 """What every executor is: something that runs the unfinished runs of a plan in a workspace.
 
-As submitit's `Executor` and row's `Scheduler`: the local executor (a thread pool of LIGGGHTS processes,
-executors/local.py) and the SLURM one (job arrays, executors/slurm.py) implement `Executor.run`; both
-ask each run what it needs and let it execute itself (campaign/runs.py), and both start LIGGGHTS
-through campaign/process.py.
+As submitit's `Executor`: the local executor (a thread pool of LIGGGHTS processes, executors/local.py)
+and the batch executor (job arrays handed to a scheduler, executors/batch.py, with one module per
+scheduler: slurm.py, shell.py) implement `Executor.run`; each asks a run what it needs and lets it
+execute itself (campaign/runs.py). What an executor does differently with a bed and an impact is in
+one table here, `ROLES`, so that no executor tests a run's kind.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import sys
 import threading
 import time
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Protocol, TextIO
+from typing import TYPE_CHECKING, ClassVar, Protocol, TextIO
 
 from ..derive import bed_step_problems, derive_numerics, numerics_problems
 from ..errors import SpecError
@@ -23,6 +24,28 @@ from ..runs import Run
 if TYPE_CHECKING:
     from ..plan import Plan
     from ..workspace import Workspace
+
+
+@dataclass(frozen=True)
+class Role:
+    """What an executor does with one kind of run, so that none tests `run.kind` itself."""
+
+    order: int
+    """Runs of a lower order go first: impacts wait on beds."""
+    failed: str
+    """The CampaignOutcome list a failed run of this kind goes to."""
+    counted: bool
+    """Whether a done run counts in CampaignOutcome.impacts_done."""
+    waiting: str
+    """What a run of this kind is called when it waits for a bed (`campaign run-one`'s refusal)."""
+
+
+ROLES = {"bed": Role(0, "beds_failed", False, "wet bed"),
+         "impact": Role(1, "impacts_failed", True, "impact")}
+
+
+def role(run) -> Role:
+    return ROLES[run.kind]
 
 
 @dataclass
@@ -41,8 +64,19 @@ class CampaignOutcome:
     def ok(self) -> bool:
         return not self.beds_failed and not self.impacts_failed
 
+    def book(self, run, ok: bool) -> None:
+        """Count one run that ended: done, or failed into the list of its kind."""
+        if ok:
+            self.impacts_done += role(run).counted
+        else:
+            getattr(self, role(run).failed).append(run.id)
+
 
 class Executor(Protocol):
+    in_process: ClassVar[bool]
+    """True: the runs run in this process, under the command's lock of the workspace (local threads);
+    False: they are handed to a scheduler whose tasks lock the workspace themselves."""
+
     def run(self, plan: Plan, ws: Workspace) -> CampaignOutcome:
         """Run every unfinished bed and impact of the plan; finished runs are left alone."""
         ...

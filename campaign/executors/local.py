@@ -11,13 +11,13 @@ import errno
 import sys
 from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, TextIO
+from typing import TYPE_CHECKING, Any, ClassVar, TextIO
 
 from ..errors import WorkspaceUnusable
 from ..process import kill_running
 from ..runs import Run, fail_preparation, fail_unrun
 from ..workspace import DONE, os_reason
-from .base import CampaignOutcome, Progress, unfinished
+from .base import CampaignOutcome, Progress, role, unfinished
 
 if TYPE_CHECKING:
     from ..plan import Plan
@@ -44,17 +44,17 @@ class _Schedule:
     @classmethod
     def of(cls, runs: list[Run]) -> _Schedule:
         schedule = cls(position={r.id: i for i, r in enumerate(runs)})
-        pending_beds = {r.id for r in runs if r.kind == "bed"}
+        pending = set(schedule.position)
         for run in runs:
             need = run.needs
-            if need is not None and need.id in pending_beds:
+            if need is not None and need.id in pending:
                 schedule.waiting.setdefault(need.id, []).append(run)
             else:
                 schedule.ready.append(run)
         return schedule
 
     def next_ready(self) -> Run:
-        self.ready.sort(key=lambda r: (r.kind != "bed", self.position[r.id]))  # beds first: impacts wait on them
+        self.ready.sort(key=lambda r: (role(r).order, self.position[r.id]))  # beds first: impacts wait on them
         return self.ready.pop(0)
 
 
@@ -62,6 +62,7 @@ class _Schedule:
 class LocalExecutor:
     jobs: int = 1
     stream: TextIO | None = None
+    in_process: ClassVar[bool] = True
 
     def run(self, plan: Plan, ws: Workspace) -> CampaignOutcome:
         """Run every unfinished bed and impact of the plan with `jobs` LIGGGHTS processes at a time."""
@@ -129,11 +130,10 @@ class LocalExecutor:
         progress.done += ok
         progress.failed += not ok
         dependants = schedule.waiting.pop(run.id, [])
+        outcome.book(run, ok)
         if ok:
             schedule.ready.extend(dependants)
-            outcome.impacts_done += run.kind == "impact"
             return
-        (outcome.beds_failed if run.kind == "bed" else outcome.impacts_failed).append(run.id)
         _fail_dependants(ws, dependants, schedule, f"bed {run.id} failed: {status.get('error')}", outcome, progress)
 
 
@@ -142,5 +142,5 @@ def _fail_dependants(ws: Workspace, dependants: list[Run], schedule: _Schedule, 
     for run in dependants:
         progress.failed += 1
         fail_unrun(run.folder(ws), reason)
-        (outcome.beds_failed if run.kind == "bed" else outcome.impacts_failed).append(run.id)
+        outcome.book(run, False)
         _fail_dependants(ws, schedule.waiting.pop(run.id, []), schedule, reason, outcome, progress)

@@ -1,0 +1,189 @@
+"""Job arrays: which unfinished runs go into which array, what each waits for, and their files.
+
+Any scheduler runs the same arrays (executors/scheduler.py): one task per unfinished run, its id on line
+task+1 of the array's `.ids` file, the task calling `campaign run-one` (executors/run_one.py). Beds go
+into arrays by how many unfinished beds they wait for (dry beds, then the beds made from them), impacts
+into one; an array waits for the arrays that hold the beds its runs need. What a scheduler adds is the
+header of an array's script and the submit.sh that submits them in order (templates/<scheduler>/).
+
+    <workspace>/<scheduler>/
+        sweep.yaml                   the sweep file as submitted (executors/snapshot.py)
+        beds_dry.sh  beds_dry.ids    one array task per unfinished dry bed
+        beds_wet.sh  beds_wet.ids    one per unfinished wet bed; after the dry array if a parent is in it
+        impacts.sh   impacts.ids     one per unfinished impact; after the bed arrays its beds are in
+        submit.sh                    submits each array after the arrays it waits for
+        logs/<array>_<jobid>_<task>.out
+"""
+
+from __future__ import annotations
+
+import os
+import shlex
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import jinja2
+
+from ..integrity import is_done
+from ..workspace import atomic_write_text
+
+if TYPE_CHECKING:
+    from ..plan import Plan
+    from ..runs import BedRun
+    from ..workspace import Workspace
+    from .scheduler import Scheduler
+
+ARRAYS = ("beds_dry", "beds_wet", "impacts")
+"""The array jobs of a sweep whose beds are dry, then wet; soft-settled sweeps add beds_stage<d>."""
+
+
+@dataclass
+class ArrayJob:
+    """One job array: its runs (one task each, in plan order) and the arrays it waits for."""
+
+    name: str
+    kind: str  # "bed" or "impact": the run-one flag
+    title: str
+    ids: list[str]
+    after: list[str] = field(default_factory=list)
+
+
+def _depth(bed: BedRun, pending: set[str]) -> int:
+    """How many unfinished beds this bed waits for, one after the other (0: it can start now)."""
+    need = bed.needs
+    return 0 if need is None or need.id not in pending else 1 + _depth(need, pending)
+
+
+def _bed_array_name(depth: int, beds: list[BedRun], taken: set[str]) -> str:
+    """beds_dry or beds_wet when every bed of the array is dry or wet (the arrays of a sweep whose beds
+    are dry, then wetted); beds_stage<d> for other stages (a soft-settled sweep's relaxed beds)."""
+    wet = {b.point["liquid"]["moisture"] > 0 for b in beds}
+    if wet == {False} and "beds_dry" not in taken:
+        return "beds_dry"
+    if wet == {True} and "beds_wet" not in taken:
+        return "beds_wet"
+    return f"beds_stage{depth}"
+
+
+def plan_arrays(plan: Plan, ws: Workspace) -> list[ArrayJob]:
+    """The arrays the unfinished runs of `plan` need, with their dependencies: beds by how many
+    unfinished beds they wait for, then the impacts; each array waits for the arrays its runs need."""
+    beds = [b for b in plan.beds if not is_done(ws, b)]
+    pending = {b.id for b in beds}
+    by_depth: dict[int, list[BedRun]] = {}
+    for bed in beds:
+        by_depth.setdefault(_depth(bed, pending), []).append(bed)
+    array_of: dict[str, str] = {}
+    jobs: list[ArrayJob] = []
+    for depth in sorted(by_depth):
+        group = by_depth[depth]
+        name = _bed_array_name(depth, group, {j.name for j in jobs})
+        title = {"beds_dry": "dry beds", "beds_wet": "wet beds"}.get(name, f"beds made from stage {depth - 1}")
+        jobs.append(ArrayJob(name, "bed", title, [b.id for b in group], _after(group, array_of, jobs)))
+        array_of.update({b.id: name for b in group})
+    impacts = [r for r in plan.impacts if not is_done(ws, r)]
+    if impacts:
+        jobs.append(ArrayJob("impacts", "impact", "impacts", [r.id for r in impacts], _after(impacts, array_of, jobs)))
+    return jobs
+
+
+def split_arrays(jobs: list[ArrayJob], max_tasks: int | None) -> list[ArrayJob]:
+    """Arrays with more tasks than the scheduler allows, cut into parts `<name>_part<k>` with the same
+    dependencies; an array that waited for a split one waits for all its parts. None: no limit."""
+    parts: dict[str, list[str]] = {}
+    out: list[ArrayJob] = []
+    for job in jobs:
+        after = [p for a in job.after for p in parts.get(a, [a])]
+        if max_tasks is None or len(job.ids) <= max_tasks:
+            parts[job.name] = [job.name]
+            out.append(ArrayJob(job.name, job.kind, job.title, job.ids, after))
+            continue
+        chunks = [job.ids[i:i + max_tasks] for i in range(0, len(job.ids), max_tasks)]
+        names = [f"{job.name}_part{k + 1}" for k in range(len(chunks))]
+        parts[job.name] = names
+        out += [ArrayJob(n, job.kind, f"{job.title} (part {k + 1} of {len(chunks)})", c, after)
+                for k, (n, c) in enumerate(zip(names, chunks))]
+    return out
+
+
+def _after(runs: list, array_of: dict[str, str], jobs: list[ArrayJob]) -> list[str]:
+    needed = {array_of[r.needs.id] for r in runs if r.needs is not None and r.needs.id in array_of}
+    return [j.name for j in jobs if j.name in needed]
+
+
+@dataclass
+class ArrayFiles:
+    """The files of one submission: <workspace>/<scheduler name>/."""
+
+    folder: Path
+    jobs: list[ArrayJob]
+
+    def script(self, name: str) -> Path:
+        return self.folder / f"{name}.sh"
+
+    def ids(self, name: str) -> Path:
+        return self.folder / f"{name}.ids"
+
+    @property
+    def submit(self) -> Path:
+        return self.folder / "submit.sh"
+
+    @property
+    def sweep(self) -> Path:
+        return self.folder / "sweep.yaml"
+
+    @property
+    def logs(self) -> Path:
+        return self.folder / "logs"
+
+
+def _templates(scheduler: str) -> jinja2.Environment:
+    """templates/<scheduler>/ for the headers and submit.sh, templates/arrays/ for what every task does."""
+    from ..render import TEMPLATE_DIR
+
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader([str(TEMPLATE_DIR / scheduler), str(TEMPLATE_DIR / "arrays")]),
+        undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
+        keep_trailing_newline=True, autoescape=False,
+    )
+    env.filters["q"] = lambda value: shlex.quote(str(value))
+    return env
+
+
+def write_scripts(plan: Plan, ws: Workspace, sweep_text: str, scheduler: Scheduler,
+                  python: str = sys.executable, query: bool = False, tables_command: str = "report") -> ArrayFiles:
+    """Write <workspace>/<scheduler>/ for the unfinished runs of `plan`; `ws.root` must be absolute.
+    `query`: the scheduler may ask its cluster for its limits (when the arrays are submitted from here);
+    `tables_command` is the campaign command submit.sh names for the tables (shell-quoted words).
+
+    Scripts and ids files of arrays that are not needed this time are removed, so submit.sh and the
+    folder only ever describe the current set.
+    """
+    root = ws.root
+    if not root.is_absolute():
+        raise ValueError(f"{root}: the workspace must be an absolute path in job scripts")
+    files = ArrayFiles(root / scheduler.name, split_arrays(plan_arrays(plan, ws), scheduler.max_tasks(query)))
+    files.logs.mkdir(parents=True, exist_ok=True)  # SLURM does not create the --output folder
+    atomic_write_text(files.sweep, sweep_text)
+    for stale in [*files.folder.glob("*.sh"), *files.folder.glob("*.ids")]:
+        stale.unlink(missing_ok=True)
+    if not files.jobs:
+        return files
+    env = _templates(scheduler.name)
+    common = {"sweep_name": plan.sweep.name, "python": python, "sweep": files.sweep, "workspace": root,
+              "tables_command": tables_command, "logs": files.logs, **scheduler.context()}
+    for job in files.jobs:
+        atomic_write_text(files.ids(job.name), "".join(f"{i}\n" for i in job.ids))
+        _executable(files.script(job.name), env.get_template("array.sh.j2").render(
+            **common, job=job, ids_path=files.ids(job.name), **scheduler.array_context(files, job)))
+    _executable(files.submit, env.get_template("submit.sh.j2").render(
+        **common, jobs=[{"name": j.name, "script": files.script(j.name), "tasks": len(j.ids), "after": j.after,
+                         "dependency": scheduler.dependency(j.after)} for j in files.jobs]))
+    return files
+
+
+def _executable(path: Path, text: str) -> None:
+    atomic_write_text(path, text)
+    os.chmod(path, 0o755)
