@@ -18,6 +18,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from campaign.executors.slurm import SlurmScheduler
 from campaign.spec import read_yaml
 
 from .conftest import IN_CI, ROOT, SWEEPS, slurm_state, slurm_up, smoke_ladder_file
@@ -134,7 +135,7 @@ def test_cancelled_and_over_time_tasks_are_failed_and_only_they_are_resubmitted(
     tasks = _jobs_of(ws)
     assert len(tasks) == 2
     cancelled_task, cancelled = sorted(tasks.items())[0]
-    subprocess.run(["scancel", cancelled_task], check=True)
+    SlurmScheduler().cancel([cancelled_task])  # scancel
     deadline = time.monotonic() + 240  # the other task runs out of its 1-minute limit
     while subprocess.run(["squeue", "-h"], capture_output=True, text=True).stdout.strip():
         assert time.monotonic() < deadline, "the over-time task was never stopped"
