@@ -4,7 +4,7 @@ Any scheduler runs the same arrays (executors/scheduler.py): one task per unfini
 task+1 of the array's `.ids` file, the task calling `campaign run-one` (executors/run_one.py). Beds go
 into arrays by how many unfinished beds they wait for (dry beds, then the beds made from them), impacts
 into one; an array waits for the arrays that hold the beds its runs need. What a scheduler adds is the
-header of an array's script and the submit.sh that submits them in order (templates/<scheduler>/).
+header of an array's script and the submit.sh that submits them in order (executors/scripts.py).
 
     <workspace>/<scheduler>/
         sweep.yaml                   the sweep file as submitted (executors/snapshot.py)
@@ -17,23 +17,16 @@ header of an array's script and the submit.sh that submits them in order (templa
 
 from __future__ import annotations
 
-import os
-import shlex
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import jinja2
-
 from ..integrity import is_done
-from ..workspace import atomic_write_text
 
 if TYPE_CHECKING:
     from ..plan import Plan
     from ..runs import BedRun
     from ..workspace import Workspace
-    from .scheduler import Scheduler
 
 ARRAYS = ("beds_dry", "beds_wet", "impacts")
 """The array jobs of a sweep whose beds are dry, then wet; soft-settled sweeps add beds_stage<d>."""
@@ -137,53 +130,3 @@ class ArrayFiles:
     @property
     def logs(self) -> Path:
         return self.folder / "logs"
-
-
-def _templates(scheduler: str) -> jinja2.Environment:
-    """templates/<scheduler>/ for the headers and submit.sh, templates/arrays/ for what every task does."""
-    from ..render import TEMPLATE_DIR
-
-    env = jinja2.Environment(
-        loader=jinja2.FileSystemLoader([str(TEMPLATE_DIR / scheduler), str(TEMPLATE_DIR / "arrays")]),
-        undefined=jinja2.StrictUndefined, trim_blocks=True, lstrip_blocks=True,
-        keep_trailing_newline=True, autoescape=False,
-    )
-    env.filters["q"] = lambda value: shlex.quote(str(value))
-    return env
-
-
-def write_scripts(plan: Plan, ws: Workspace, sweep_text: str, scheduler: Scheduler,
-                  python: str = sys.executable, query: bool = False, tables_command: str = "report") -> ArrayFiles:
-    """Write <workspace>/<scheduler>/ for the unfinished runs of `plan`; `ws.root` must be absolute.
-    `query`: the scheduler may ask its cluster for its limits (when the arrays are submitted from here);
-    `tables_command` is the campaign command submit.sh names for the tables (shell-quoted words).
-
-    Scripts and ids files of arrays that are not needed this time are removed, so submit.sh and the
-    folder only ever describe the current set.
-    """
-    root = ws.root
-    if not root.is_absolute():
-        raise ValueError(f"{root}: the workspace must be an absolute path in job scripts")
-    files = ArrayFiles(root / scheduler.name, split_arrays(plan_arrays(plan, ws), scheduler.max_tasks(query)))
-    files.logs.mkdir(parents=True, exist_ok=True)  # SLURM does not create the --output folder
-    atomic_write_text(files.sweep, sweep_text)
-    for stale in [*files.folder.glob("*.sh"), *files.folder.glob("*.ids")]:
-        stale.unlink(missing_ok=True)
-    if not files.jobs:
-        return files
-    env = _templates(scheduler.name)
-    common = {"sweep_name": plan.sweep.name, "python": python, "sweep": files.sweep, "workspace": root,
-              "tables_command": tables_command, "logs": files.logs, **scheduler.context()}
-    for job in files.jobs:
-        atomic_write_text(files.ids(job.name), "".join(f"{i}\n" for i in job.ids))
-        _executable(files.script(job.name), env.get_template("array.sh.j2").render(
-            **common, job=job, ids_path=files.ids(job.name), **scheduler.array_context(files, job)))
-    _executable(files.submit, env.get_template("submit.sh.j2").render(
-        **common, jobs=[{"name": j.name, "script": files.script(j.name), "tasks": len(j.ids), "after": j.after,
-                         "dependency": scheduler.dependency(j.after)} for j in files.jobs]))
-    return files
-
-
-def _executable(path: Path, text: str) -> None:
-    atomic_write_text(path, text)
-    os.chmod(path, 0o755)

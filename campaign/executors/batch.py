@@ -28,10 +28,11 @@ from ..errors import EnvironmentProblem, UsageError, WorkspaceBusy
 from ..integrity import is_done
 from ..plan import Plan
 from ..workspace import DONE, FAILED, Workspace, atomic_write_json
-from .arrays import ArrayFiles, write_scripts
+from .arrays import ArrayFiles
 from .base import CampaignOutcome, hms
 from .locks import workspace_lock
 from .scheduler import Scheduler
+from .scripts import write_scripts
 from .snapshot import check_snapshot, snapshot_text
 
 MISSES = 6
