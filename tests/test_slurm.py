@@ -341,3 +341,22 @@ def test_slurm_options_of_a_study_need_the_slurm_executor_too(tmp_path, capsys):
     code = main(["converge", str(smoke_ladder_file(tmp_path)), "--workspace", str(ws), "--slurm-cpus", "2", "--submit"])
     assert code == 2 and "--slurm-cpus, --submit need --executor slurm" in capsys.readouterr().err
     assert not ws.exists()  # refused before anything ran
+
+
+def test_the_flags_come_from_the_settings_dataclass_with_the_documented_names():
+    """--slurm-* are made from SlurmSettings' fields: the names the README and users' scripts give, each
+    defaulting to None on the command line (so a misplaced one can be named), the dataclass's default after."""
+    from dataclasses import fields
+
+    from campaign.cli import _parser
+    from campaign.executors.settings import settings_from
+
+    run = _parser().parse_args(["run", str(SMOKE), "--executor", "slurm"])
+    flags = ["--slurm-partition", "--slurm-time", "--slurm-account", "--slurm-cpus", "--slurm-throttle",
+             "--slurm-max-array-size"]
+    assert [f"--slurm-{f.name.replace('_', '-')}" for f in fields(SlurmSettings)] == flags
+    assert all(getattr(run, flag[2:].replace("-", "_")) is None for flag in flags)
+    assert settings_from(run, "slurm", SlurmSettings) == SlurmSettings() and SlurmSettings().cpus == 1
+    given = _parser().parse_args(["run", str(SMOKE), "--executor", "slurm", "--slurm-cpus", "4",
+                                  "--slurm-time", "01:00:00"])
+    assert settings_from(given, "slurm", SlurmSettings) == SlurmSettings(time="01:00:00", cpus=4)
