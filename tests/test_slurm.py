@@ -19,7 +19,10 @@ import pytest
 
 from campaign.cli import main
 from campaign.errors import WorkspaceBusy
-from campaign.executors.slurm import ARRAYS, SlurmExecutor, SlurmOptions, run_one
+from campaign.executors.arrays import ARRAYS
+from campaign.executors.batch import BatchExecutor
+from campaign.executors.run_one import run_one
+from campaign.executors.slurm import SlurmScheduler, SlurmSettings
 from campaign.plan import make_plan
 from campaign.spec import load_sweep, read_yaml
 from campaign.workspace import Workspace
@@ -103,11 +106,9 @@ def test_ids_files_are_the_unfinished_runs_of_the_plan(tmp_path, plan):
 
 
 def test_done_runs_are_left_out(tmp_path, plan, capsys, monkeypatch):
-    # a status written by hand has no outputs record, which is damage (tests/test_faults.py), and no
-    # splash.json to table; this test is about which arrays a done run leaves out, so the runs marked
-    # done are taken as whole
+    # a status written by hand has no outputs record, which is damage (tests/test_faults.py); this test
+    # is about which arrays a done run leaves out, so the runs marked done are taken as whole
     monkeypatch.setattr("campaign.integrity.damage", lambda ws, run: None)
-    monkeypatch.setattr("campaign.integrity.splash_problem", lambda run_dir: None)
     ws = tmp_path / "ws"
     assert slurm_run(ws) == 0
     dry_bed = next(b for b in plan.beds if b.parent is None)
@@ -128,7 +129,7 @@ def test_done_runs_are_left_out(tmp_path, plan, capsys, monkeypatch):
     for run in plan.impacts:
         mark_done(Workspace(ws).impact_dir(run.id))
     capsys.readouterr()
-    assert slurm_run(ws) == 0
+    assert slurm_run(ws) == 1  # all done: the tables follow, and leave out these runs that made no dumps
     assert "nothing to submit" in capsys.readouterr().out
     assert sorted(p.name for p in folder.iterdir()) == ["logs", "sweep.yaml"]
 
@@ -190,9 +191,9 @@ def test_slurm_options_need_the_slurm_executor(tmp_path, capsys):
 
 
 def test_options_are_validated_in_the_library():
-    assert SlurmOptions(partition="short,long", time="1-12:00:00", account="geo_1", cpus=2).problems() == []
-    assert len(SlurmOptions(partition="", time="12:00", account="-x", cpus=True).problems()) == 4
-    assert len(SlurmOptions(partition="short\n", time="01:00:00\n", account="geo\n").problems()) == 3
+    assert SlurmSettings(partition="short,long", time="1-12:00:00", account="geo_1", cpus=2).problems() == []
+    assert len(SlurmSettings(partition="", time="12:00", account="-x", cpus=True).problems()) == 4
+    assert len(SlurmSettings(partition="short\n", time="01:00:00\n", account="geo\n").problems()) == 3
 
 
 def test_workspace_path_is_quoted_or_refused(tmp_path, plan, capsys):
@@ -257,7 +258,7 @@ def test_run_one_waits_for_no_local_campaign(tmp_path, plan):
 
 def test_slurm_run_refuses_while_a_local_campaign_runs(tmp_path, plan):
     ws = Workspace(tmp_path / "ws")
-    executor = SlurmExecutor(sweep_file=SMOKE, out=io.StringIO(), err=io.StringIO())
+    executor = BatchExecutor(SlurmScheduler(), sweep_file=SMOKE, out=io.StringIO(), err=io.StringIO())
     with ws.lock(), pytest.raises(WorkspaceBusy, match="is using this workspace") as err:
         executor.run(plan, ws)
     assert err.value.exit_code == 3
@@ -342,3 +343,22 @@ def test_slurm_options_of_a_study_need_the_slurm_executor_too(tmp_path, capsys):
     code = main(["converge", str(smoke_ladder_file(tmp_path)), "--workspace", str(ws), "--slurm-cpus", "2", "--submit"])
     assert code == 2 and "--slurm-cpus, --submit need --executor slurm" in capsys.readouterr().err
     assert not ws.exists()  # refused before anything ran
+
+
+def test_the_flags_come_from_the_settings_dataclass_with_the_documented_names():
+    """--slurm-* are made from SlurmSettings' fields: the names the README and users' scripts give, each
+    defaulting to None on the command line (so a misplaced one can be named), the dataclass's default after."""
+    from dataclasses import fields
+
+    from campaign.cli import _parser
+    from campaign.executors.settings import settings_from
+
+    run = _parser().parse_args(["run", str(SMOKE), "--executor", "slurm"])
+    flags = ["--slurm-partition", "--slurm-time", "--slurm-account", "--slurm-cpus", "--slurm-throttle",
+             "--slurm-max-array-size"]
+    assert [f"--slurm-{f.name.replace('_', '-')}" for f in fields(SlurmSettings)] == flags
+    assert all(getattr(run, flag[2:].replace("-", "_")) is None for flag in flags)
+    assert settings_from(run, "slurm", SlurmSettings) == SlurmSettings() and SlurmSettings().cpus == 1
+    given = _parser().parse_args(["run", str(SMOKE), "--executor", "slurm", "--slurm-cpus", "4",
+                                  "--slurm-time", "01:00:00"])
+    assert settings_from(given, "slurm", SlurmSettings) == SlurmSettings(time="01:00:00", cpus=4)
