@@ -578,26 +578,10 @@ class _Blocks:
         return self.arr[self.rows[k]:self.rows[k + 1]]
 
 
-def _well_formed(path: PathLike, kind: str, columns: Sequence[str] | None = None,
-                 last_only: bool = False) -> _Blocks | None:
-    """Every snapshot of a dump in one parse of all its data lines, for a file that is well formed; None
-    for anything else, which the validating reader (_iter_snapshots) then reads and names the fault of,
-    with its line.
-
-    An impact's motion dump has about a thousand snapshots and its full dump a dozen of 5000 grains:
-    reading them snapshot by snapshot was most of the campaign's own work. The checks are the validating
-    reader's: the headers in order, the counts, finite orthogonal boxes, the same columns in every
-    snapshot, numbers only and all finite (a non-finite value, allowed or not, is left to it), integers
-    where they must be (an atom twice in a snapshot: _atoms_by_id). `last_only`: only the last snapshot is parsed (the
-    others' headers and counts are still checked), and the result holds it alone."""
-    k = _Kind.of(kind)
-    int_cols = _INT_ATOM_COLUMNS if kind == "atoms" else _INT_LOCAL_COLUMNS
-    with _open_text(path) as f:
-        text = f.read()
-    if not text.endswith("\n"):
-        return None
-    lines = text.split("\n")[:-1]
-    count_item, data_item = f"ITEM: {k.count_item}", f"ITEM: {k.data_item}"
+def _snapshot_layout(lines: list[str], count_item: str, data_item: str) -> tuple | None:
+    """Where each snapshot of a well-formed dump starts, with its step, count, box flags, the shared
+    column header and the boxes (as text rows still: the caller checks them); None at the first
+    header out of place, count that does not fit, or column header that changes."""
     steps: list[int] = []
     counts: list[int] = []
     firsts: list[int] = []
@@ -627,6 +611,32 @@ def _well_formed(path: PathLike, kind: str, columns: Sequence[str] | None = None
         return None
     if i != len(lines) or header is None or len(set(header)) != len(header):
         return None
+    return steps, counts, firsts, boundaries, header, boxes
+
+
+def _well_formed(path: PathLike, kind: str, columns: Sequence[str] | None = None,
+                 last_only: bool = False) -> _Blocks | None:
+    """Every snapshot of a dump in one parse of all its data lines, for a file that is well formed; None
+    for anything else, which the validating reader (_iter_snapshots) then reads and names the fault of,
+    with its line.
+
+    An impact's motion dump has about a thousand snapshots and its full dump a dozen of 5000 grains:
+    reading them snapshot by snapshot was most of the campaign's own work. The checks are the validating
+    reader's: the headers in order, the counts, finite orthogonal boxes, the same columns in every
+    snapshot, numbers only and all finite (a non-finite value, allowed or not, is left to it), integers
+    where they must be (an atom twice in a snapshot: _atoms_by_id). `last_only`: only the last snapshot is parsed (the
+    others' headers and counts are still checked), and the result holds it alone."""
+    k = _Kind.of(kind)
+    int_cols = _INT_ATOM_COLUMNS if kind == "atoms" else _INT_LOCAL_COLUMNS
+    with _open_text(path) as f:
+        text = f.read()
+    if not text.endswith("\n"):
+        return None
+    lines = text.split("\n")[:-1]
+    layout = _snapshot_layout(lines, f"ITEM: {k.count_item}", f"ITEM: {k.data_item}")
+    if layout is None:
+        return None
+    steps, counts, firsts, boundaries, header, boxes = layout
     if columns is not None and len(columns) != len(header):
         return None
     if any(len(b) not in (0, 3) or any(t in ("xy", "xz", "yz") for t in b) for b in set(boundaries)):
