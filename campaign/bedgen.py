@@ -46,7 +46,7 @@ def loose_packing(seed: int, count: int, mean_m: float, std_m: float, sigma: flo
     """Draw `count` diameters and lay them in rows, each row as tight as its grains allow.
 
     `version` is bed.loose_packing_version: this is version 1, pinned grain by grain by
-    tests/test_bedgen_pinned.py. Any change to what it draws (the order or number of random draws
+    tests/campaign/test_bedgen.py. Any change to what it draws (the order or number of random draws
     included) is a new version beside it, so that existing bed ids keep their grains.
 
     The grains of a row are spread with random gaps over the bed length and each row sits just above

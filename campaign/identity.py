@@ -3,7 +3,7 @@
 A point's id is the md5 of the sorted-key JSON of its normalised settings (every number a float, so 1
 and 1.0 are the same point), as signac does, without the settings at their schema default: a setting
 added later with a default that keeps today's behaviour re-keys no workspace. Changing a default is
-therefore a breaking change, pinned by tests/test_plan.py.
+therefore a breaking change, pinned by tests/campaign/test_plan.py.
 """
 
 from __future__ import annotations

@@ -19,7 +19,7 @@ import jinja2.meta
 import numpy as np
 
 from . import physics
-from .derive import (  # noqa: F401  (stiffness_stages_pa: tests/test_shortcuts.py imports it from here)
+from .derive import (  # noqa: F401  (stiffness_stages_pa: tests/campaign/test_shortcuts.py imports it from here)
     SETTLE_CHUNK_S,
     DerivedNumerics,
     derive_numerics,

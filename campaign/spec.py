@@ -221,7 +221,7 @@ class Bed(Section):
         1,
         description="which generator draws the seeded loose packing a base bed drops from (campaign/bedgen.py): "
         "1, rows of grains with random gaps. A changed generator is a new version, never a change of 1, so a "
-        "bed id always means the same grains (tests/test_bedgen_pinned.py pins version 1's first grains); "
+        "bed id always means the same grains (tests/campaign/test_bedgen.py pins version 1's first grains); "
         "ids leave out version 1, the generator of every bed made before this setting existed",
     )
 
@@ -579,7 +579,7 @@ def schema_defaults() -> dict[str, dict[str, Any]]:
 
     Run ids leave out settings at these values, so a new setting added with a default that keeps
     today's behaviour re-keys no workspace; changing a default is therefore a breaking change (pinned
-    by tests/test_plan.py).
+    by tests/campaign/test_plan.py).
     """
     out: dict[str, dict[str, Any]] = {}
     for section in SECTIONS:

@@ -2,7 +2,7 @@
 
 They let a reader see, without running anything, exactly what LIGGGHTS is given for the paper's
 reference case: the dry bed (bed 0), the impact at V_in = 5 m/s on it (repeat 0), and the same impact
-at w = 0.03 with its capillary block. tests/test_render.py fails when they drift from the templates.
+at w = 0.03 with its capillary block. tests/campaign/test_render.py fails when they drift from the templates.
 """
 
 from __future__ import annotations
