@@ -241,6 +241,56 @@ def cpu_model() -> str | None:
     return f"{fields['model name']} ({detail})" if detail else fields["model name"]
 
 
+def _print_restitution(rows: list[dict]) -> None:
+    for r in rows:
+        print(f"{r['timestep_fraction']:9.2f} {r['pair']:>17} {r['e_min']:7.4f} {r['e_mean']:7.4f} "
+              f"{r['e_max']:7.4f} {100 * r['worst_error']:11.2f} {r['relative_cost']:5.2f}")
+
+
+def _scene_report(tmp: Path) -> dict:
+    """The dun2022 scene's costs at its defaults: one bed chain, a dry and a wet impact, one with every
+    grain active; the faithful impact's projected wall time and the campaign's."""
+    start = time.monotonic()
+    scene = scene_costs(Workspace(tmp / "scene"))
+    beds, impacts, active = scene["beds"], scene["impacts"], scene["active"]
+    faithful, source = faithful_wall_s(scene["particle_steps_per_s"])
+    jobs = os.cpu_count() or 1
+    return {
+        "particle_steps_per_s": scene["particle_steps_per_s"],
+        "bed_wall_s_default": sum(b["wall_time_s"] for b in beds.values()),
+        "bed_chain": [{"role": role, "wall_time_s": b["wall_time_s"], "cpu_time_s": b.get("cpu_time_s")}
+                      for role, b in beds.items()],
+        "bed_roles": list(beds),
+        "beds_planned": len(scene["plan"].beds),
+        "impact_wall_s_default": impacts["dry"]["wall_time_s"],
+        "impact_wall_s_default_wet": impacts["wet"]["wall_time_s"],
+        "impact_cpu_s_default": impacts["dry"].get("cpu_time_s"),
+        "impact_peak_memory_mb": max(s.get("peak_memory_mb") or 0 for s in (*impacts.values(), active)),
+        "impact_wall_s_all_active": active["wall_time_s"],
+        "impact_wall_s_faithful": faithful,
+        "impact_wall_s_faithful_source": source,
+        "projected_campaign_wall_s": projected_campaign_s(scene["plan"], beds, impacts, jobs),
+        "projected_campaign_jobs": jobs,
+        "scene_bench_wall_s": time.monotonic() - start,
+        "busy_fraction_at_end": busy_fraction(),
+    }
+
+
+def _print_scene(report: dict) -> None:
+    print("\n2. the dun2022 scene at its defaults (one bed, V_in = 5 m/s, one run at a time)")
+    print(f"   binary throughput: {report['particle_steps_per_s']:.3g} particle-steps/s "
+          "(every grain active)")
+    print(f"   bed preparation: {report['bed_wall_s_default']:.1f} s wall ("
+          + " + ".join(f"{b['wall_time_s']:.1f}" for b in report["bed_chain"]) + " s: "
+          + ", ".join(report["bed_roles"]) + " to w = 0.03)")
+    print(f"   impact: {report['impact_wall_s_default']:.1f} s dry, {report['impact_wall_s_default_wet']:.1f} s "
+          f"wet; {report['impact_wall_s_all_active']:.1f} s dry with every grain active and the flight "
+          f"integrated; peak memory {report['impact_peak_memory_mb']:.0f} MB")
+    print(f"3. faithful impact: {report['impact_wall_s_faithful']:.0f} s wall ({report['impact_wall_s_faithful_source']})")
+    print(f"4. projected dun2022 campaign (280 impacts, {report['beds_planned']} beds, "
+          f"-j {report['projected_campaign_jobs']}): {report['projected_campaign_wall_s'] / 60:.1f} min")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--skip-scene", action="store_true", help="only the restitution table (seconds)")
@@ -259,44 +309,11 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{'dt / t_c':>9} {'pair':>17} {'e min':>7} {'e mean':>7} {'e max':>7} {'worst err %':>11} {'cost':>5}")
     with tempfile.TemporaryDirectory() as tmp:
         rows = restitution_table(point, Path(tmp))
-        for r in rows:
-            print(f"{r['timestep_fraction']:9.2f} {r['pair']:>17} {r['e_min']:7.4f} {r['e_mean']:7.4f} "
-                  f"{r['e_max']:7.4f} {100 * r['worst_error']:11.2f} {r['relative_cost']:5.2f}")
+        _print_restitution(rows)
         report["restitution"] = rows
         if not args.skip_scene:
-            start = time.monotonic()
-            scene = scene_costs(Workspace(Path(tmp) / "scene"))
-            beds, impacts, active = scene["beds"], scene["impacts"], scene["active"]
-            faithful, source = faithful_wall_s(scene["particle_steps_per_s"])
-            jobs = os.cpu_count() or 1
-            report.update({
-                "particle_steps_per_s": scene["particle_steps_per_s"],
-                "bed_wall_s_default": sum(b["wall_time_s"] for b in beds.values()),
-                "bed_chain": [{"role": role, "wall_time_s": b["wall_time_s"], "cpu_time_s": b.get("cpu_time_s")}
-                              for role, b in beds.items()],
-                "impact_wall_s_default": impacts["dry"]["wall_time_s"],
-                "impact_wall_s_default_wet": impacts["wet"]["wall_time_s"],
-                "impact_cpu_s_default": impacts["dry"].get("cpu_time_s"),
-                "impact_peak_memory_mb": max(s.get("peak_memory_mb") or 0 for s in (*impacts.values(), active)),
-                "impact_wall_s_all_active": active["wall_time_s"],
-                "impact_wall_s_faithful": faithful,
-                "impact_wall_s_faithful_source": source,
-                "projected_campaign_wall_s": projected_campaign_s(scene["plan"], beds, impacts, jobs),
-                "projected_campaign_jobs": jobs,
-                "scene_bench_wall_s": time.monotonic() - start,
-                "busy_fraction_at_end": busy_fraction(),
-            })
-            print("\n2. the dun2022 scene at its defaults (one bed, V_in = 5 m/s, one run at a time)")
-            print(f"   binary throughput: {report['particle_steps_per_s']:.3g} particle-steps/s "
-                  "(every grain active)")
-            print(f"   bed preparation: {report['bed_wall_s_default']:.1f} s wall ("
-                  + " + ".join(f"{b['wall_time_s']:.1f}" for b in report["bed_chain"]) + " s: " + ", ".join(beds) + " to w = 0.03)")
-            print(f"   impact: {report['impact_wall_s_default']:.1f} s dry, {report['impact_wall_s_default_wet']:.1f} s "
-                  f"wet; {report['impact_wall_s_all_active']:.1f} s dry with every grain active and the flight "
-                  f"integrated; peak memory {report['impact_peak_memory_mb']:.0f} MB")
-            print(f"3. faithful impact: {faithful:.0f} s wall ({source})")
-            print(f"4. projected dun2022 campaign (280 impacts, {len(scene['plan'].beds)} beds, -j {jobs}): "
-                  f"{report['projected_campaign_wall_s'] / 60:.1f} min")
+            report.update(_scene_report(Path(tmp)))
+            _print_scene(report)
     args.out.mkdir(parents=True, exist_ok=True)
     text = json.dumps(report, indent=2, default=float) + "\n"
     (args.out / "latest.json").write_text(text)

@@ -302,21 +302,9 @@ def rupture_separation_m(frame: pd.DataFrame) -> tuple[float, float]:
     return float(s[k]), float(s[k - 1])
 
 
-def compare(point: dict[str, Any], r1: float, r2: float, frame: pd.DataFrame) -> dict[str, Any]:
-    """The measured pull-apart against the coded law and against Lian's toroidal bridge.
-
-    Relative errors are (measured - reference) / reference over the records with 0 <= S <= 0.95 S_c
-    (S_c of the model's volume for (a), of the intended volume for (b)); `*_mean` is the signed mean
-    (> 0: LIGGGHTS pulls harder). Toroidal points without a solution are skipped and counted.
-    """
-    block = _block(point)
-    vols = pair_volumes(point, r1, r2)
-    speed = float(frame.attrs.get("speed_m_s", 0.0))
-    s = frame["separation_m"].to_numpy()
-    f = frame["force_n"].to_numpy()
-    sc_m, sc_i = vols["sc_model_m"], vols["sc_intended_m"]
-
-    # (a) the law as coded (+ the coded viscous term at the pull speed)
+def _coded_errors(point: dict[str, Any], block: Any, r1: float, r2: float, s: np.ndarray, f: np.ndarray,
+                  sc_m: float, speed: float) -> dict[str, Any]:
+    """(a) the law as coded (+ the coded viscous term at the pull speed), over 0 <= S <= 0.95 S_c."""
     win_a = (s >= 0.0) & (s <= COMPARE_FRACTION * sc_m)
     static_a = model_static_force_n(point, r1, r2, s[win_a])
     visc_a = viscous_force_n(block, r1, r2, s[win_a], speed)
@@ -326,9 +314,15 @@ def compare(point: dict[str, Any], r1: float, r2: float, frame: pd.DataFrame) ->
     law = capillary.washino_force_N if block.model == "washino" else capillary.easo_force_N
     exact_a = np.asarray(law(r1, r2, s[win_a], vb_exact, block.surface_tension_n_m, _alpha_rad(block)))
     coded_unrounded = _rel_stats(f[win_a], exact_a + visc_a)
-    viscous_share = float(np.max(visc_a / static_a)) if win_a.any() else math.nan
+    return {"coded_max_rel_err": coded["max"], "coded_rms_rel_err": coded["rms"], "coded_points": coded["n"],
+            "coded_max_rel_err_unrounded": coded_unrounded["max"],
+            "viscous_share_max": float(np.max(visc_a / static_a)) if win_a.any() else math.nan}
 
-    # (b) Lian's toroidal bridge with the intended volume
+
+def _lian_errors(block: Any, r1: float, r2: float, s: np.ndarray, f: np.ndarray, vols: dict[str, float]) -> dict[str, Any]:
+    """(b) Lian's toroidal bridge with the intended volume, over 0 <= S <= 0.95 S_c (intended), and over
+    the range where both bridges exist; toroidal points without a solution are skipped and counted."""
+    sc_m, sc_i = vols["sc_model_m"], vols["sc_intended_m"]
     win_b = np.flatnonzero((s >= 0.0) & (s <= COMPARE_FRACTION * sc_i))
     alpha = math.radians(block.contact_angle_deg)
     tor, keep, skipped = [], [], 0
@@ -341,7 +335,6 @@ def compare(point: dict[str, Any], r1: float, r2: float, frame: pd.DataFrame) ->
             skipped += 1
     keep, tor = np.array(keep, dtype=int), np.array(tor, dtype=float)
     lian = _rel_stats(f[keep], tor)
-    # the same over the range where both bridges exist (0 <= S <= 0.95 min(S_c model, S_c intended))
     common = s[keep] <= COMPARE_FRACTION * min(sc_m, sc_i)
     lian_common = _rel_stats(f[keep][common], tor[common])
     try:
@@ -350,13 +343,41 @@ def compare(point: dict[str, Any], r1: float, r2: float, frame: pd.DataFrame) ->
     except ValueError:  # no concave toroidal bridge of this volume at contact
         f_contact_lian = math.nan
     at0 = np.flatnonzero(s >= 0.0)
-    f_contact_meas = float(f[at0[0]]) if at0.size else math.nan
+    return {"lian_max_rel_err": lian["max"], "lian_rms_rel_err": lian["rms"], "lian_mean_rel_err": lian["mean"],
+            "lian_points": lian["n"], "lian_common_max_rel_err": lian_common["max"],
+            "lian_common_rms_rel_err": lian_common["rms"], "lian_common_mean_rel_err": lian_common["mean"],
+            "lian_skipped": skipped, "lian_first_solved_m": float(s[keep[0]]) if keep.size else math.nan,
+            "contact_force_measured_n": float(f[at0[0]]) if at0.size else math.nan,
+            "contact_force_lian_n": f_contact_lian}
 
+
+def _rupture_record(block: Any, r1: float, r2: float, s: np.ndarray, frame: pd.DataFrame,
+                    vols: dict[str, float]) -> dict[str, Any]:
+    """Where the bridge broke, against S_c and the model's reach."""
+    sc_m, sc_i = vols["sc_model_m"], vols["sc_intended_m"]
     rupture, last_bridge = rupture_separation_m(frame)
     reach = (frame.attrs.get("max_separation_ratio", block.max_separation_ratio) - 1.0) * (r1 + r2)
     resolution = float(np.max(np.diff(s))) if s.size > 1 else math.nan
     # "cut early": the bridge broke more than one record before the model's own S_c
     cut_early = bool(np.isfinite(rupture) and rupture < sc_m - 2.0 * resolution)
+    return {"rupture_m": rupture, "last_bridge_m": last_bridge, "resolution_m": resolution,
+            "sc_model_m": sc_m, "sc_intended_m": sc_i, "rupture_over_sc_model": rupture / sc_m,
+            "rupture_over_sc_intended": rupture / sc_i, "reach_m": reach, "reach_over_sc_model": reach / sc_m,
+            "cut_by_reach": cut_early}
+
+
+def compare(point: dict[str, Any], r1: float, r2: float, frame: pd.DataFrame) -> dict[str, Any]:
+    """The measured pull-apart against the coded law and against Lian's toroidal bridge.
+
+    Relative errors are (measured - reference) / reference over the records with 0 <= S <= 0.95 S_c
+    (S_c of the model's volume for (a), of the intended volume for (b)); `*_mean` is the signed mean
+    (> 0: LIGGGHTS pulls harder). Toroidal points without a solution are skipped and counted.
+    """
+    block = _block(point)
+    vols = pair_volumes(point, r1, r2)
+    speed = float(frame.attrs.get("speed_m_s", 0.0))
+    s = frame["separation_m"].to_numpy()
+    f = frame["force_n"].to_numpy()
     return {
         "model": block.model,
         "bridge_volume": point["liquid"]["bridge_volume"],
@@ -368,32 +389,9 @@ def compare(point: dict[str, Any], r1: float, r2: float, frame: pd.DataFrame) ->
         "volume_model_m3": vols["volume_model_m3"],
         "volume_intended_m3": vols["volume_intended_m3"],
         "volume_ratio_model_intended": vols["volume_model_m3"] / vols["volume_intended_m3"],
-        "coded_max_rel_err": coded["max"],
-        "coded_rms_rel_err": coded["rms"],
-        "coded_points": coded["n"],
-        "coded_max_rel_err_unrounded": coded_unrounded["max"],
-        "viscous_share_max": viscous_share,
-        "lian_max_rel_err": lian["max"],
-        "lian_rms_rel_err": lian["rms"],
-        "lian_mean_rel_err": lian["mean"],
-        "lian_points": lian["n"],
-        "lian_common_max_rel_err": lian_common["max"],
-        "lian_common_rms_rel_err": lian_common["rms"],
-        "lian_common_mean_rel_err": lian_common["mean"],
-        "lian_skipped": skipped,
-        "lian_first_solved_m": float(s[keep[0]]) if keep.size else math.nan,
-        "contact_force_measured_n": f_contact_meas,
-        "contact_force_lian_n": f_contact_lian,
-        "rupture_m": rupture,
-        "last_bridge_m": last_bridge,
-        "resolution_m": resolution,
-        "sc_model_m": sc_m,
-        "sc_intended_m": sc_i,
-        "rupture_over_sc_model": rupture / sc_m,
-        "rupture_over_sc_intended": rupture / sc_i,
-        "reach_m": reach,
-        "reach_over_sc_model": reach / sc_m,
-        "cut_by_reach": cut_early,
+        **_coded_errors(point, block, r1, r2, s, f, vols["sc_model_m"], speed),
+        **_lian_errors(block, r1, r2, s, f, vols),
+        **_rupture_record(block, r1, r2, s, frame, vols),
         "max_off_axis_force_n": frame.attrs.get("max_off_axis_force_n", math.nan),
         "wall_time_s": frame.attrs.get("wall_time_s", math.nan),
     }
@@ -453,9 +451,10 @@ def run_table(workdir: Path, sweep: str | Path = DEFAULT_SWEEP, log=print) -> di
     return {"rows": rows, "approach": approach, "probes": probes}
 
 
-def markdown(result: dict[str, Any], point: dict[str, Any]) -> str:
+def _markdown_head(point: dict[str, Any]) -> list[str]:
+    """What was pulled, how, and what each column of the table means."""
     num = derive_numerics(point)
-    lines = [
+    return [
         "# Capillary block validation: two-grain pull-apart on the Debian LIGGGHTS 3.8.0 binary",
         "",
         "Generated by `python -m studies.capillary_validation` (studies/capillary_validation.py, templates/pullapart.in.j2).",
@@ -482,7 +481,11 @@ def markdown(result: dict[str, Any], point: dict[str, Any]) -> str:
         "| model | volume | w | pair | Vm/Vi | coded max | coded RMS | visc | Lian max / RMS / mean | Lian common max / mean | F0/F0_Lian | Lian skipped | rupture/S_c(model) | rupture/S_c(int.) | reach/S_c | cut |",
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    for r in result["rows"]:
+
+
+def _markdown_rows(rows: list[dict[str, Any]]) -> list[str]:
+    lines = []
+    for r in rows:
         lines.append(
             f"| {r['model']} | {r['bridge_volume']} | {r['moisture']:g} | {r['pair']} | "
             f"{r['volume_ratio_model_intended']:.3f} | {r['coded_max_rel_err']:.1e} | "
@@ -495,10 +498,13 @@ def markdown(result: dict[str, Any], point: dict[str, Any]) -> str:
             f"{r['rupture_over_sc_model']:.4f} | {r['rupture_over_sc_intended']:.3f} | "
             f"{r['reach_over_sc_model']:.2f} | {'yes' if r['cut_by_reach'] else 'no'} |"
         )
-    lines += ["", "Sampling: the rupture separation is resolved to one record, "
-              f"{max(r['resolution_m'] / r['sc_model_m'] for r in result['rows']):.2%} of S_c at worst; "
-              f"max off-axis force {max(r['max_off_axis_force_n'] for r in result['rows']):.3g} N.", ""]
-    rows = result["rows"]
+    return lines
+
+
+def _markdown_notes(rows: list[dict[str, Any]]) -> list[str]:
+    lines = ["", "Sampling: the rupture separation is resolved to one record, "
+              f"{max(r['resolution_m'] / r['sc_model_m'] for r in rows):.2%} of S_c at worst; "
+              f"max off-axis force {max(r['max_off_axis_force_n'] for r in rows):.3g} N.", ""]
     worst_unrounded = max(r["coded_max_rel_err_unrounded"] for r in rows)
     lines += ["Notes:", "",
               f"- Force against the coded law: at most {max(r['coded_max_rel_err'] for r in rows):.1e} relative over all "
@@ -513,7 +519,12 @@ def markdown(result: dict[str, Any], point: dict[str, Any]) -> str:
                          f"{r['volume_intended_m3']:.3g} m^3 exceeds the largest concave toroidal bridge of this "
                          "pair at those gaps.")
     lines.append("")
-    lines += ["## Bridge formation on approach (grains placed at 0.5 S_c, never in contact, w = 0.03, moisture, mean pair)",
+    return lines
+
+
+def _markdown_probes(result: dict[str, Any]) -> list[str]:
+    """The bridge-formation check and the reach and viscous probes."""
+    lines = ["## Bridge formation on approach (grains placed at 0.5 S_c, never in contact, w = 0.03, moisture, mean pair)",
               "", "| model | gap/S_c | force measured (N) | coded force if a bridge existed (N) | bridge formed |",
               "|---|---|---|---|---|"]
     for a in result["approach"]:
@@ -532,6 +543,12 @@ def markdown(result: dict[str, Any], point: dict[str, Any]) -> str:
                          f"{_pct(p['viscous_share_max'], 1)} of the capillary force): measured against coded "
                          f"capillary + viscous, max {p['coded_max_rel_err']:.1e}, RMS "
                          f"{p['coded_rms_rel_err']:.1e} (relative).")
+    return lines
+
+
+def markdown(result: dict[str, Any], point: dict[str, Any]) -> str:
+    lines = (_markdown_head(point) + _markdown_rows(result["rows"]) + _markdown_notes(result["rows"])
+             + _markdown_probes(result))
     return "\n".join(lines) + "\n"
 
 

@@ -72,7 +72,7 @@ def test_a_wet_disk_bed_relaxed_from_the_dry_one_keeps_disk_masses(tmp_path, swe
 
     from analysis.dumps import read_dump
 
-    from .conftest import run_single_impact
+    from ..conftest import run_single_impact
 
     data = disks(sweep_dict)
     data["name"] = "smoke_disks_wet"
