@@ -14,13 +14,17 @@ import numpy as np
 import pandas as pd
 
 GEOMETRIES = ("monolayer", "disks")
+"""The geometries a run may have (spec.Shortcuts.geometry takes them from here)."""
+
+DEFAULT_GEOMETRY = GEOMETRIES[0]
+"""The schema's default geometry, and what a record that predates the setting was made with."""
 
 _AXIS_COLUMN = re.compile(r"^(v|f|fn|ft|omega|tq)?([yz])([12]?)$")
 
 
 def geometry_of(statepoint: dict[str, Any]) -> str:
-    """The geometry a run was made with (monolayer for records that predate the setting)."""
-    return (statepoint.get("point") or statepoint).get("shortcuts", {}).get("geometry", "monolayer")
+    """The geometry a run was made with (DEFAULT_GEOMETRY for records that predate the setting)."""
+    return (statepoint.get("point") or statepoint).get("shortcuts", {}).get("geometry", DEFAULT_GEOMETRY)
 
 
 def _swapped(name: str) -> str:

@@ -17,6 +17,7 @@ import pandas as pd
 from .datadict import dictionary
 from .files import DONE, SPLASH, STATEPOINT, STATUS, atomic_write_with, read_json
 from .observables import names
+from .recorded import RecordedRun
 from .stats import t_quantiles_95
 
 OBSERVABLES = names("paper")
@@ -58,14 +59,8 @@ def run_row(statepoint: dict[str, Any], splash: dict[str, Any], status: dict[str
     """Keys first, then every splash scalar, then every state-point setting as section.field, then
     what the run cost."""
     point = statepoint["point"]
-    row: dict[str, Any] = {
-        "case_id": statepoint["case_id"],
-        "run_id": statepoint["id"],
-        "incident_velocity": point["impact"]["incident_velocity_m_s"],
-        "moisture": point["liquid"]["moisture"],
-        "repeat": statepoint["repeat"],
-        "bed_id": statepoint["bed_id"],
-    }
+    keys = _run_keys(statepoint)
+    row: dict[str, Any] = {"case_id": keys["case_id"], **keys, "bed_id": statepoint["bed_id"]}
     for key, value in splash.items():
         if not isinstance(value, (list, dict)):
             row[key] = value
@@ -83,6 +78,14 @@ def run_row(statepoint: dict[str, Any], splash: dict[str, Any], status: dict[str
     for key, value in (status.get("cost") or {}).items():
         row[f"cost.{key}"] = value
     return row
+
+
+def _run_keys(statepoint: dict[str, Any]) -> dict[str, Any]:
+    """The keys every per-impact row starts with (KEY_COLUMNS but the bed), in the ejecta's order."""
+    recorded = RecordedRun.of(statepoint)
+    return {"run_id": statepoint["id"], "case_id": statepoint["case_id"],
+            "incident_velocity": recorded.incident_velocity_m_s, "moisture": recorded.moisture,
+            "repeat": statepoint["repeat"]}
 
 
 Planned = Mapping[Path, dict[str, Any]] | None
@@ -116,9 +119,7 @@ def ejecta_rows(run_dirs: Iterable[Path], planned: Planned = None) -> pd.DataFra
     """One row per grain that left the surface, keyed by its run, case, V_in, w and repeat."""
     rows = []
     for sp, splash in finished_runs(run_dirs, planned=planned):
-        keys = {"run_id": sp["id"], "case_id": sp["case_id"],
-                "incident_velocity": sp["point"]["impact"]["incident_velocity_m_s"],
-                "moisture": sp["point"]["liquid"]["moisture"], "repeat": sp["repeat"]}
+        keys = _run_keys(sp)
         rows.extend({**keys, **grain} for grain in splash.get("ejecta", []))
     return pd.DataFrame(rows)
 
@@ -132,7 +133,7 @@ def beds_table(bed_dirs: Iterable[Path]) -> pd.DataFrame:
         if status.get("state") != DONE or sp is None:
             continue
         row = {"bed_id": sp["id"], "bed_index": sp.get("bed_index"), "parent_bed_id": sp.get("parent_bed_id"),
-               "moisture": sp["point"]["liquid"]["moisture"],
+               "moisture": RecordedRun.of(sp).moisture,
                "youngs_modulus_pa": (sp.get("numerics") or {}).get("youngs_modulus_pa")}
         row.update({k: status.get(k) for k in COST_COLUMNS})
         row.update({f"packing.{k}": v for k, v in (status.get("packing") or {}).items()})
@@ -144,12 +145,9 @@ def energy_rows(run_dirs: Iterable[Path], planned: Planned = None) -> pd.DataFra
     """Kinetic energy of all grains over time, one row per impact and full snapshot (J, s)."""
     rows = []
     for sp, splash in finished_runs(run_dirs, planned=planned):
-        point = sp["point"]
+        keys = _run_keys(sp)
         for time_s, ke in splash.get("kinetic_energy_j", []):
-            rows.append({"run_id": sp["id"], "case_id": sp["case_id"],
-                         "incident_velocity": point["impact"]["incident_velocity_m_s"],
-                         "moisture": point["liquid"]["moisture"], "repeat": sp["repeat"],
-                         "time_s": time_s, "kinetic_energy_j": ke,
+            rows.append({**keys, "time_s": time_s, "kinetic_energy_j": ke,
                          "ke_over_ke_in": ke / splash["ke_in_j"] if splash.get("ke_in_j") else math.nan})
     return pd.DataFrame(rows)
 

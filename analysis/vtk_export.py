@@ -6,6 +6,7 @@ from pathlib import Path
 
 from .dumps import read_dump, write_vtk
 from .files import read_statepoint
+from .recorded import RecordedRun
 
 
 def export_run_vtk(run_dir: Path, out_dir: Path) -> Path:
@@ -14,7 +15,7 @@ def export_run_vtk(run_dir: Path, out_dir: Path) -> Path:
     representation scaled by `radius`)."""
     run_dir, out_dir = Path(run_dir), Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    dt = read_statepoint(run_dir)["numerics"]["timestep_s"]
+    dt = RecordedRun.of(read_statepoint(run_dir)).timestep_s
     entries = []
     for snap in read_dump(run_dir / "dump.full"):
         name = f"full_{snap.timestep:09d}.vtu"

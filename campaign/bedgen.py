@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .settings import PointLike, as_point
+
 
 @dataclass(frozen=True)
 class LoosePacking:
@@ -82,18 +84,19 @@ def loose_packing(seed: int, count: int, mean_m: float, std_m: float, sigma: flo
     return LoosePacking(d, x, z, length, d_max, float(z_row_bottom + d_max))
 
 
-def loose_packing_height_m(point: dict) -> float:
+def loose_packing_height_m(point: PointLike) -> float:
     """Height of the top of the loose packing a bed point starts from (an upper estimate).
 
     Rows hold about length / (<d> + gap) grains and are at most as tall as the largest grain.
     """
-    g, b = point["grains"], point["bed"]
-    mean = g["diameter_mean_m"]
+    point = as_point(point)
+    g, b = point.grains, point.bed
+    mean = g.diameter_mean_m
     gap = ROW_GAP_DIAMETERS * mean
-    d_max = mean + g["truncation_sigma"] * g["diameter_std_m"]
-    per_row = max(1, int(b["length_diameters"] * mean // (mean + g["diameter_std_m"] + gap)))
-    rows = math.ceil(g["count"] / per_row)
-    return b["drop_height_diameters"] * mean + rows * (d_max + 2 * gap) + d_max
+    d_max = mean + g.truncation_sigma * g.diameter_std_m
+    per_row = max(1, int(b.length_diameters * mean // (mean + g.diameter_std_m + gap)))
+    rows = math.ceil(g.count / per_row)
+    return b.drop_height_diameters * mean + rows * (d_max + 2 * gap) + d_max
 
 
 def write_data_file(path: Path, packing: LoosePacking, density_kg_m3: float, geometry: str = "monolayer") -> None:

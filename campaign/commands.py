@@ -374,11 +374,12 @@ def reanalyse(plan: Plan, ws: Workspace, only_changed: bool = False) -> list[str
         if not is_done(ws, run):
             continue
         made = read_json(run_dir / SPLASH) or {}
-        if (only_changed and made.get("analysis") == run.point["analysis"]
+        analysis = run.settings.analysis.model_dump()
+        if (only_changed and made.get("analysis") == analysis
                 and made.get("analysis_code") == analysis_code_hash() and splash_problem(run_dir) is None):
             continue
         try:
-            splash = analyse_impact(run_dir, run.point["analysis"])
+            splash = analyse_impact(run_dir, analysis)
         except Exception as exc:  # a damaged run must not hide the others, nor stay with old numbers
             why = f"its re-analysis failed ({type(exc).__name__}: {exc}); the {SPLASH} it had is kept"
             Workspace.set_status(run_dir, **{**ws.status(run_dir), "damaged": why})

@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 
-from .plan import BedRun, ImpactRun, Plan, make_plan
+from .plan import BedRun, ImpactRun, Plan, largest_velocity_m_s, make_plan
 from .spec import SECTIONS, Sweep, expand_rungs, is_rung_setting, rung_sweep
 from .workspace import DONE, atomic_write_text
 
@@ -104,7 +104,7 @@ def make_study(sweep: Sweep) -> Study:
     """
     if sweep.convergence is None:
         raise ValueError("the sweep has no convergence: block (rungs and the faithful one)")
-    base_speed = max(p["impact"]["incident_velocity_m_s"] for p in (r.point for r in make_plan(sweep).impacts))
+    base_speed = largest_velocity_m_s(sweep)
     study = Study(sweep=sweep, faithful=sweep.convergence.faithful)
     for name, compare_to, settings in expand_rungs(sweep):
         full = dict(settings)
@@ -181,7 +181,7 @@ def bed_rows(study: Study, ws: Workspace) -> pd.DataFrame:
             if status.get("state") != DONE:
                 continue
             cost = bed_chain_cost(ws, bed)
-            moisture = bed.point["liquid"]["moisture"]
+            moisture = bed.settings.liquid.moisture
             rows.append({"rung": rung.name, "reference": study.reference_of(rung), "bed_id": bed.id,
                          "pair_key": json.dumps({"seed": bed.seed, "moisture": moisture}),
                          "moisture": moisture, "cpu_time_s": cost["bed_cpu_s"], "wall_time_s": cost["bed_wall_s"],

@@ -14,6 +14,7 @@ from typing import Any
 
 from . import physics
 from .bedgen import loose_packing_height_m
+from .settings import Point, PointLike, as_point, as_section
 
 MAX_RUN_STEPS = 2**31 - 1
 """The most steps LIGGGHTS 3.8.0 takes in one number of steps. `run N` refuses N > MAXSMALLINT and
@@ -49,38 +50,51 @@ class DerivedNumerics:
         return asdict(self)
 
 
-def geometry(point: dict[str, Any]) -> str:
+def geometry(point: PointLike) -> str:
     """monolayer (spheres in a plane) or disks (2D, unit thickness): what a grain's mass means."""
-    return point["shortcuts"]["geometry"]
+    return as_point(point).shortcuts.geometry
 
 
-def diameter_range_m(grains: dict[str, Any]) -> tuple[float, float]:
-    k = grains["truncation_sigma"]
-    return (grains["diameter_mean_m"] - k * grains["diameter_std_m"],
-            grains["diameter_mean_m"] + k * grains["diameter_std_m"])
+def diameter_range_m(grains: Any) -> tuple[float, float]:
+    """The smallest and largest grain diameter, m (grains: the typed section or its dict)."""
+    g = as_section("grains", grains)
+    k = g.truncation_sigma
+    return g.diameter_mean_m - k * g.diameter_std_m, g.diameter_mean_m + k * g.diameter_std_m
 
 
-def _mean_pair(point: dict[str, Any]) -> physics.Pair:
+def grain_pair(point: Point, d1_m: float, d2_m: float) -> physics.Pair:
+    """Two of the point's grains of these diameters, in its geometry."""
+    return physics.Pair(d1_m / 2, d2_m / 2, point.grains.density_kg_m3, point.shortcuts.geometry)
+
+
+def _mean_pair(point: Point) -> physics.Pair:
     """The reference collision of the stiffness policy: two mean grains.
 
     It must not depend on impact settings: a bed and every impact on it share one stiffness.
     """
-    g = point["grains"]
-    return physics.Pair(g["diameter_mean_m"] / 2, g["diameter_mean_m"] / 2, g["density_kg_m3"], geometry(point))
+    return grain_pair(point, point.grains.diameter_mean_m, point.grains.diameter_mean_m)
 
 
-def simulated_youngs_pa(point: dict[str, Any]) -> float:
-    n, m = point["numerics"], point["material"]
-    policy = n["stiffness_policy"]
-    if policy == "paper":
-        return m["youngs_modulus_pa"]
-    if policy == "reduced":
-        return n["reduced_youngs_modulus_pa"]
-    vc = n["characteristic_velocity_m_s"]
-    target = n["max_overlap_fraction"] * point["grains"]["diameter_mean_m"]
-    youngs = physics.youngs_for_max_overlap_pa(_mean_pair(point), m["poissons_ratio"], vc, vc, target)
+def simulated_youngs_pa(point: PointLike) -> float:
+    point = as_point(point)
+    n, m = point.numerics, point.material
+    if n.stiffness_policy == "paper":
+        return m.youngs_modulus_pa
+    if n.stiffness_policy == "reduced":
+        return n.reduced_youngs_modulus_pa
+    vc = n.characteristic_velocity_m_s
+    target = n.max_overlap_fraction * point.grains.diameter_mean_m
+    youngs = physics.youngs_for_max_overlap_pa(_mean_pair(point), m.poissons_ratio, vc, vc, target)
     # never stiffer than the physical material, never below what LIGGGHTS accepts
-    return float(min(m["youngs_modulus_pa"], max(youngs, physics.LIGGGHTS_MIN_YOUNGS_PA)))
+    return float(min(m.youngs_modulus_pa, max(youngs, physics.LIGGGHTS_MIN_YOUNGS_PA)))
+
+
+def base_bed_characteristic_velocity_m_s(point: PointLike) -> float:
+    """The characteristic velocity of the base bed's spring: bed.settle_characteristic_velocity_m_s, else
+    the impact's."""
+    point = as_point(point)
+    own = point.bed.settle_characteristic_velocity_m_s
+    return point.numerics.characteristic_velocity_m_s if own is None else own
 
 
 BED_SKIN_DIAMETERS = 0.2
@@ -88,42 +102,48 @@ BED_SKIN_DIAMETERS = 0.2
 the cost, and one fixed value lets impacts that differ in their own skin share beds."""
 
 
-def timestep_fraction(point: dict[str, Any], relaxed: bool = False) -> float:
+def timestep_fraction(point: PointLike, relaxed: bool = False) -> float:
     """An impact's own time-step fraction; a bed point has none and uses bed.settle_timestep_fraction
     (bed.relax_timestep_fraction, where set, for a bed relaxed from a parent), so impacts that differ only
     in their time step share one bed."""
-    frac = point["numerics"].get("timestep_fraction")
-    if frac is not None:
-        return frac
-    relax_frac = point["bed"].get("relax_timestep_fraction") if relaxed else None
-    return point["bed"]["settle_timestep_fraction"] if relax_frac is None else relax_frac
+    point = as_point(point)
+    if not point.is_bed:
+        return point.numerics.timestep_fraction
+    relax_frac = point.bed.relax_timestep_fraction if relaxed else None
+    return point.bed.settle_timestep_fraction if relax_frac is None else relax_frac
 
 
-def smallest_contact_time_s(point: dict[str, Any], youngs_pa: float) -> float:
+def smallest_diameter_m(point: Point) -> float:
+    """The smallest grain a run holds: the bed's smallest, or a smaller incident grain (a bed point has
+    no incident grain)."""
+    dmin, _ = diameter_range_m(point.grains)
+    return dmin if point.is_bed else min(dmin, point.impact.incident_diameter_m)
+
+
+def smallest_contact_time_s(point: PointLike, youngs_pa: float) -> float:
     """Contact time of the fastest pair a run holds at this E: the smallest grains (and a smaller
     incident grain, for an impact)."""
-    g, m = point["grains"], point["material"]
-    dmin, _ = diameter_range_m(g)
-    d_inc = point.get("impact", {}).get("incident_diameter_m", dmin)
-    smallest = min(dmin, d_inc)
-    pairs = [physics.Pair(dmin / 2, dmin / 2, g["density_kg_m3"], geometry(point)),
-             physics.Pair(smallest / 2, dmin / 2, g["density_kg_m3"], geometry(point))]
-    vc = point["numerics"]["characteristic_velocity_m_s"]
-    return min(physics.contact_time_s(p, youngs_pa, m["poissons_ratio"], vc, m["restitution_coefficient"])
+    point = as_point(point)
+    m = point.material
+    dmin, _ = diameter_range_m(point.grains)
+    pairs = [grain_pair(point, dmin, dmin), grain_pair(point, smallest_diameter_m(point), dmin)]
+    vc = point.numerics.characteristic_velocity_m_s
+    return min(physics.contact_time_s(p, youngs_pa, m.poissons_ratio, vc, m.restitution_coefficient)
                for p in pairs)
 
 
-def derive_numerics(point: dict[str, Any], relaxed: bool = False) -> DerivedNumerics:
+def derive_numerics(point: PointLike, relaxed: bool = False) -> DerivedNumerics:
     """The stiffness, time step and skin a run of this point uses; `relaxed`: a bed made from a parent bed."""
-    g, m, n = point["grains"], point["material"], point["numerics"]
+    point = as_point(point)
+    g, m, n = point.grains, point.material, point.numerics
     dmin, dmax = diameter_range_m(g)
     youngs = simulated_youngs_pa(point)
-    vc = n["characteristic_velocity_m_s"]
-    # a bed point has no impact block; an impact adds its incident grain to the pairs to resolve
-    smallest = min(dmin, point.get("impact", {}).get("incident_diameter_m", dmin))
+    vc = n.characteristic_velocity_m_s
+    smallest = smallest_diameter_m(point)
     t_c = smallest_contact_time_s(point, youngs)
     frac = timestep_fraction(point, relaxed)
-    overlap = physics.max_overlap_m(_mean_pair(point), youngs, m["poissons_ratio"], vc, vc)
+    overlap = physics.max_overlap_m(_mean_pair(point), youngs, m.poissons_ratio, vc, vc)
+    skin_diameters = BED_SKIN_DIAMETERS if point.is_bed else n.neighbor_skin_diameters
     return DerivedNumerics(
         youngs_modulus_pa=youngs,
         hard_particles=youngs > physics.HARD_PARTICLES_ABOVE_PA,
@@ -133,24 +153,24 @@ def derive_numerics(point: dict[str, Any], relaxed: bool = False) -> DerivedNume
         contact_time_min_s=t_c,
         timestep_s=frac * t_c,
         timestep_fraction=frac,
-        max_overlap_fraction=overlap / g["diameter_mean_m"],
-        rayleigh_time_min_s=physics.rayleigh_time_s(smallest / 2, g["density_kg_m3"], youngs,
-                                                    m["poissons_ratio"]),
-        skin_m=n.get("neighbor_skin_diameters", BED_SKIN_DIAMETERS) * g["diameter_mean_m"],
+        max_overlap_fraction=overlap / g.diameter_mean_m,
+        rayleigh_time_min_s=physics.rayleigh_time_s(smallest / 2, g.density_kg_m3, youngs, m.poissons_ratio),
+        skin_m=skin_diameters * g.diameter_mean_m,
     )
 
 
-def numerics_problems(point: dict[str, Any]) -> list[str]:
-    """Why a point cannot be run, one line per reason; empty when it can."""
+def numerics_problems(point: PointLike) -> list[str]:
+    """Why an impact's point cannot be run, one line per reason; empty when it can."""
+    point = as_point(point)
     problems = []
-    dmin, _ = diameter_range_m(point["grains"])
+    dmin, _ = diameter_range_m(point.grains)
     if dmin <= 0:
         problems.append(
             "grains.truncation_sigma: mean - truncation_sigma * std must be > 0 "
             f"(it is {dmin:.3g} m); lower the spread or the truncation"
         )
         return problems
-    frac = point["numerics"]["timestep_fraction"]
+    frac = point.numerics.timestep_fraction
     if frac > physics.MAX_STABLE_TIMESTEP_FRACTION:
         t = derive_numerics(point)
         problems.append(
@@ -161,7 +181,7 @@ def numerics_problems(point: dict[str, Any]) -> list[str]:
             f"{physics.MAX_STABLE_TIMESTEP_FRACTION:g} (0.1 keeps a binary collision's restitution "
             f"within {physics.RESTITUTION_TOLERANCE_AT_TENTH:.1%}, measured by make bench)"
         )
-    if point["numerics"]["characteristic_velocity_m_s"] < 0.01:
+    if point.numerics.characteristic_velocity_m_s < 0.01:
         problems.append("numerics.characteristic_velocity_m_s: LIGGGHTS requires >= 0.01 m/s")
     problems += _geometry_problems(point)
     return problems
@@ -176,20 +196,19 @@ MAX_OVERLAP_AT_IMPACT = 0.25
 for the contact to mean anything (grains pass through a quarter of each other)."""
 
 
-def _settle_spring_problems(point: dict[str, Any]) -> list[str]:
+def _settle_spring_problems(point: Point) -> list[str]:
     """A base bed's own spring (bed.settle_characteristic_velocity_m_s) must hold the drop's landings."""
-    b, g, m = point["bed"], point["grains"], point["material"]
-    v_settle = b.get("settle_characteristic_velocity_m_s")
+    b, g = point.bed, point.grains
+    v_settle = b.settle_characteristic_velocity_m_s
     if v_settle is None:
         return []
-    if b.get("settle_youngs_modulus_pa") is None:
+    if b.settle_youngs_modulus_pa is None:
         return ["bed.settle_characteristic_velocity_m_s: only a soft-settled bed has a spring of its own; set "
                 "bed.settle_youngs_modulus_pa too, or null this (a bed dropped at the impact's E keeps its spring)"]
     landing = math.sqrt(2.0 * physics.G_M_S2 * loose_packing_height_m(point))
-    dmin = g["diameter_mean_m"] - g["truncation_sigma"] * g["diameter_std_m"]
-    pair = physics.Pair(dmin / 2, dmin / 2, g["density_kg_m3"], geometry(point))
-    overlap = physics.max_overlap_m(pair, b["settle_youngs_modulus_pa"], m["poissons_ratio"], v_settle,
-                                    landing) / g["diameter_mean_m"]
+    dmin, _ = diameter_range_m(g)
+    overlap = physics.max_overlap_m(grain_pair(point, dmin, dmin), b.settle_youngs_modulus_pa,
+                                    point.material.poissons_ratio, v_settle, landing) / g.diameter_mean_m
     if overlap > MAX_OVERLAP_AT_IMPACT:
         return [f"bed.settle_characteristic_velocity_m_s: {v_settle:g} m/s makes the base bed's spring so soft that "
                 f"grains landing at {landing:.2g} m/s (a free fall from the loose packing's top) would overlap by "
@@ -197,60 +216,86 @@ def _settle_spring_problems(point: dict[str, Any]) -> list[str]:
     return []
 
 
-def _geometry_problems(point: dict[str, Any]) -> list[str]:
-    """Settings that pass field by field but make a run that cannot work, said before anything runs."""
-    g, imp, b, out, an = (point[k] for k in ("grains", "impact", "bed", "output", "analysis"))
-    num = derive_numerics(point)
-    dmean = g["diameter_mean_m"]
+DUMP_INTERVALS = ("full_dump_interval_s", "motion_dump_interval_s", "pair_dump_interval_s")
+"""The output settings that are a dump's interval, s (pair_dump_interval_s may be None: no dump)."""
+
+
+def _spring_problems(point: Point, num: DerivedNumerics) -> list[str]:
+    """The simulated E within what LIGGGHTS takes, and the incident grain's spring stiff enough to mean
+    something at its V_in."""
+    imp, dmean = point.impact, point.grains.diameter_mean_m
     problems = []
     if num.youngs_modulus_pa < physics.LIGGGHTS_MIN_YOUNGS_PA:
         problems.append(f"material.youngs_modulus_pa: the simulated E {num.youngs_modulus_pa:.3g} Pa is below "
                         f"LIGGGHTS' floor {physics.LIGGGHTS_MIN_YOUNGS_PA:g} Pa")
-    pair = physics.Pair(imp["incident_diameter_m"] / 2, dmean / 2, g["density_kg_m3"], geometry(point))
-    overlap = physics.max_overlap_m(pair, num.youngs_modulus_pa, point["material"]["poissons_ratio"],
-                                    num.characteristic_velocity_m_s, imp["incident_velocity_m_s"]) / dmean
+    overlap = physics.max_overlap_m(grain_pair(point, imp.incident_diameter_m, dmean), num.youngs_modulus_pa,
+                                    point.material.poissons_ratio, num.characteristic_velocity_m_s,
+                                    imp.incident_velocity_m_s) / dmean
     if overlap > MAX_OVERLAP_AT_IMPACT:
         problems.append(
-            f"numerics: at V_in = {imp['incident_velocity_m_s']:g} m/s the incident grain would overlap a mean "
+            f"numerics: at V_in = {imp.incident_velocity_m_s:g} m/s the incident grain would overlap a mean "
             f"grain by {overlap:.2f} <d> (more than {MAX_OVERLAP_AT_IMPACT:g}); raise the stiffness "
             "(max_overlap_fraction, reduced_youngs_modulus_pa) or characteristic_velocity_m_s")
-    problems += _settle_spring_problems(point)
-    for field in ("sleep_again_every_s", "wet_sleep_after_impact_s", "wet_sleep_speed_m_s"):
-        if point["shortcuts"].get(field) is not None and point["shortcuts"].get("sleep_after_impact_s") is None:
-            problems.append(f"shortcuts.{field}: only grains that fall asleep at all use it; set "
-                            "shortcuts.sleep_after_impact_s too, or null this")
-    if imp["launch_height_diameters"] * dmean <= imp["incident_diameter_m"] / 2 + num.diameter_max_m / 2:
+    return problems
+
+
+def _sleep_problems(point: Point) -> list[str]:
+    """The sleep settings that only grains falling asleep at all (sleep_after_impact_s) use."""
+    sc = point.shortcuts
+    return [f"shortcuts.{field}: only grains that fall asleep at all use it; set shortcuts.sleep_after_impact_s "
+            "too, or null this" for field in ("sleep_again_every_s", "wet_sleep_after_impact_s", "wet_sleep_speed_m_s")
+            if getattr(sc, field) is not None and sc.sleep_after_impact_s is None]
+
+
+def _fit_problems(point: Point, num: DerivedNumerics) -> list[str]:
+    """The scene must fit: the incident grain above the bed and down before t_end, the impact window
+    inside the bed, the bed two of its largest grains long and covered by its grains."""
+    g, imp, b = point.grains, point.impact, point.bed
+    dmean = g.diameter_mean_m
+    problems = []
+    if imp.launch_height_diameters * dmean <= imp.incident_diameter_m / 2 + num.diameter_max_m / 2:
         problems.append("impact.launch_height_diameters: the incident grain would start inside the bed's "
                         "top grains; launch it at least one grain above the surface")
-    length = b["length_diameters"] * dmean
+    length = b.length_diameters * dmean
     if length < 2 * num.diameter_max_m:
         problems.append(f"bed.length_diameters: the bed ({length:.3g} m) is shorter than two of its largest grains")
-    if (imp["target_window_diameters"] + an["surface_window_diameters"]) >= b["length_diameters"]:
+    if (imp.target_window_diameters + point.analysis.surface_window_diameters) >= b.length_diameters:
         problems.append("impact.target_window_diameters: the impact points and their surface window must fit "
-                        f"inside the bed ({b['length_diameters']:g} <d>)")
-    launch = physics.ballistic_launch(0.0, 0.0, imp["launch_height_diameters"] * dmean,
-                                      imp["incident_diameter_m"] / 2, imp["incident_velocity_m_s"],
-                                      imp["incident_angle_deg"])
-    if imp["t_end_s"] <= launch.flight_time_s:
-        problems.append(f"impact.t_end_s: {imp['t_end_s']:g} s ends before the incident grain reaches the bed "
+                        f"inside the bed ({b.length_diameters:g} <d>)")
+    launch = physics.ballistic_launch(0.0, 0.0, imp.launch_height_diameters * dmean, imp.incident_diameter_m / 2,
+                                      imp.incident_velocity_m_s, imp.incident_angle_deg)
+    if imp.t_end_s <= launch.flight_time_s:
+        problems.append(f"impact.t_end_s: {imp.t_end_s:g} s ends before the incident grain reaches the bed "
                         f"({launch.flight_time_s:.3g} s of flight)")
-    if out["full_dump_interval_s"] > imp["t_end_s"]:
+    if point.output.full_dump_interval_s > imp.t_end_s:
         problems.append("output.full_dump_interval_s: longer than impact.t_end_s; the last snapshot must be t_end")
-    per_row = max(1, int(b["length_diameters"] * dmean // (dmean + g["diameter_std_m"])))
-    if g["count"] < per_row:
-        problems.append(f"grains.count: {g['count']} grains do not cover the bed floor once (a row of a bed "
-                        f"{b['length_diameters']:g} <d> long holds about {per_row}); give at least {per_row}")
-    for name in ("full_dump_interval_s", "motion_dump_interval_s", "pair_dump_interval_s"):
-        interval = out.get(name)
+    per_row = max(1, int(b.length_diameters * dmean // (dmean + g.diameter_std_m)))
+    if g.count < per_row:
+        problems.append(f"grains.count: {g.count} grains do not cover the bed floor once (a row of a bed "
+                        f"{b.length_diameters:g} <d> long holds about {per_row}); give at least {per_row}")
+    return problems
+
+
+def _step_problems(point: Point, num: DerivedNumerics) -> list[str]:
+    """Dumps and the cooling drag against the time step."""
+    problems = []
+    for name in DUMP_INTERVALS:
+        interval = getattr(point.output, name)
         if interval is not None and interval < MIN_DUMP_STEPS * num.timestep_s:
             problems.append(f"output.{name}: {interval:g} s is under {MIN_DUMP_STEPS} time steps "
                             f"({MIN_DUMP_STEPS * num.timestep_s:.3g} s): writing the dump would cost more than "
                             "the physics; dump less often")
-    if b["cooling_time_s"] < 20 * num.timestep_s:
-        problems.append(f"bed.cooling_time_s: {b['cooling_time_s']:g} s is under 20 time steps "
+    if point.bed.cooling_time_s < 20 * num.timestep_s:
+        problems.append(f"bed.cooling_time_s: {point.bed.cooling_time_s:g} s is under 20 time steps "
                         f"({20 * num.timestep_s:.3g} s): the explicit drag would overshoot")
-    problems += _impact_step_problems(point, num)
     return problems
+
+
+def _geometry_problems(point: Point) -> list[str]:
+    """Settings that pass field by field but make a run that cannot work, said before anything runs."""
+    num = derive_numerics(point)
+    return (_spring_problems(point, num) + _settle_spring_problems(point) + _sleep_problems(point)
+            + _fit_problems(point, num) + _step_problems(point, num) + _impact_step_problems(point, num))
 
 
 def steps_for(duration_s: float, timestep_s: float) -> int:
@@ -277,21 +322,21 @@ def _too_many(field: str, what: str, steps: float, limit: int = MAX_RUN_STEPS) -
     return f"{field}: {what} is {_count(steps)} time steps, more than {limit} ({source})"
 
 
-def _impact_step_problems(point: dict[str, Any], num: DerivedNumerics) -> list[str]:
+def _impact_step_problems(point: Point, num: DerivedNumerics) -> list[str]:
     """The impact deck's step counts: its `run ... upto` (t_end in whole full-dump intervals) and the
     intervals of its dumps and thermo output."""
-    imp, out = point["impact"], point["output"]
+    imp, out = point.impact, point.output
     dt = num.timestep_s
     problems = []
-    for name in ("full_dump_interval_s", "motion_dump_interval_s", "pair_dump_interval_s"):
-        interval = out.get(name)
+    for name in DUMP_INTERVALS:
+        interval = getattr(out, name)
         if interval is not None and (line := _too_many(f"output.{name}", f"{interval:g} s at the time step "
                                                        f"{dt:.3g} s", interval / dt)):
             problems.append(line + "; dump more often")
-    steps = imp["t_end_s"] / dt
+    steps = imp.t_end_s / dt
     if not problems and steps <= 2 * MAX_RUN_STEPS:  # then the whole intervals can be counted exactly
-        steps = impact_steps(imp["t_end_s"], steps_for(out["full_dump_interval_s"], dt), dt)
-    if line := _too_many("impact.t_end_s", f"{imp['t_end_s']:g} s at the time step {dt:.3g} s", steps):
+        steps = impact_steps(imp.t_end_s, steps_for(out.full_dump_interval_s, dt), dt)
+    if line := _too_many("impact.t_end_s", f"{imp.t_end_s:g} s at the time step {dt:.3g} s", steps):
         problems.append(line + "; shorten t_end_s or take a larger time step (numerics)")
     return problems
 
@@ -313,34 +358,37 @@ def stiffness_stages_pa(from_pa: float, to_pa: float) -> list[float]:
     return [from_pa * (to_pa / from_pa) ** (k / n) for k in range(1, n)]
 
 
-def stage_timesteps(point: dict[str, Any], num: DerivedNumerics, parent_youngs_pa: float) -> list[tuple[float, float]]:
+def stage_timesteps(point: PointLike, num: DerivedNumerics, parent_youngs_pa: float) -> list[tuple[float, float]]:
     """(E, time step) of each stiffness stage a bed relaxed from a parent at parent_youngs_pa goes through."""
     return [(youngs, num.timestep_fraction * smallest_contact_time_s(point, youngs))
             for youngs in stiffness_stages_pa(parent_youngs_pa, num.youngs_modulus_pa)]
 
 
-def drop_time_s(point: dict[str, Any]) -> float:
+def drop_time_s(point: PointLike) -> float:
     """The free drop's duration: bed.drop_time_factor free-fall times of the loose packing's top. The
     falling column's collisions delay its top rows, so the drop must outlast one free fall of the top
     from rest; grains still in flight when the cooling drag starts sink at their terminal velocity g*tau."""
-    return point["bed"]["drop_time_factor"] * math.sqrt(2.0 * loose_packing_height_m(point) / physics.G_M_S2)
+    point = as_point(point)
+    return point.bed.drop_time_factor * math.sqrt(2.0 * loose_packing_height_m(point) / physics.G_M_S2)
 
 
-def bed_step_problems(point: dict[str, Any], relaxed: bool, parent_point: dict[str, Any] | None = None) -> list[str]:
+def bed_step_problems(point: PointLike, relaxed: bool, parent_point: PointLike | None = None) -> list[str]:
     """The bed deck's step counts against what LIGGGHTS takes (render.bed_context writes them): the free
     drop's `run` (a dropped bed), and in each cooling loop (the stiffness stages of a bed relaxed from a
     parent bed of parent_point, the cooling, the quiet check) the `run` between two checks and the
     `variable loop` count of checks within bed.settle_max_time_s; and what they add up to on the deck's
     step counter. Empty when a point's grains have no size range (numerics_problems says so)."""
-    if any(diameter_range_m(p["grains"])[0] <= 0 for p in (point, parent_point) if p is not None):
+    point = as_point(point)
+    parent = None if parent_point is None else as_point(parent_point)
+    if any(diameter_range_m(p.grains)[0] <= 0 for p in (point, parent) if p is not None):
         return []
-    b = point["bed"]
+    max_time_s = point.bed.settle_max_time_s
     num = derive_numerics(point, relaxed=relaxed)
     field = "relax_cooling_time_s" if relaxed else "cooling_time_s"
-    cooling = b[field]
+    cooling = getattr(point.bed, field)
     loops = [(num.timestep_s, min(SETTLE_CHUNK_S, cooling))] * 2
-    if relaxed and parent_point is not None:
-        parent_youngs_pa = derive_numerics(parent_point).youngs_modulus_pa
+    if relaxed and parent is not None:
+        parent_youngs_pa = derive_numerics(parent).youngs_modulus_pa
         loops = [(dt, cooling) for _, dt in stage_timesteps(point, num, parent_youngs_pa)] + loops
     problems: list[str | None] = []
     total = 0.0
@@ -350,45 +398,49 @@ def bed_step_problems(point: dict[str, Any], relaxed: bool, parent_point: dict[s
         problems.append(_too_many("bed.drop_time_factor", f"the free drop ({drop:.3g} s at the time step "
                                   f"{num.timestep_s:.3g} s)", total))
     for dt, chunk in loops:
-        chunk_steps, checks = chunk / dt, math.ceil(b["settle_max_time_s"] / chunk)
+        chunk_steps, checks = chunk / dt, math.ceil(max_time_s / chunk)
         total += checks * math.ceil(chunk_steps)
         problems.append(_too_many(f"bed.{field}", f"a check of the settling every {chunk:g} s at the time step "
                                   f"{dt:.3g} s", chunk_steps))
         if checks > MAX_RUN_STEPS:
-            problems.append(f"bed.settle_max_time_s: {b['settle_max_time_s']:g} s in checks every {chunk:g} s is a "
+            problems.append(f"bed.settle_max_time_s: {max_time_s:g} s in checks every {chunk:g} s is a "
                             f"loop of {_count(checks)} checks, more than {MAX_RUN_STEPS} (INT_MAX: LIGGGHTS 3.8.0 "
                             "reads a `variable loop` count as a C int, src/variable.cpp); give a shorter time")
-    problems.append(_too_many("bed.settle_max_time_s", f"the bed deck's step counter after {b['settle_max_time_s']:g} s "
+    problems.append(_too_many("bed.settle_max_time_s", f"the bed deck's step counter after {max_time_s:g} s "
                               "in each of its cooling loops", total, MAX_DECK_STEP))
     return list(dict.fromkeys(p for p in problems if p))
 
 
-def relaxation_rest_speed_m_s(point: dict[str, Any]) -> float:
+def relaxation_rest_speed_m_s(point: PointLike) -> float:
     """The speed below which a bed made from a parent bed is at rest, m/s: a wet bed's own
     (bed.wet_relax_velocity_m_s), else every relaxation's (bed.relax_velocity_m_s), else the dropped
     bed's (bed.settle_velocity_m_s)."""
-    b = point["bed"]
-    own = b.get("wet_relax_velocity_m_s") if point["liquid"]["moisture"] > 0 else None
-    for speed in (own, b.get("relax_velocity_m_s")):
+    point = as_point(point)
+    b = point.bed
+    own = b.wet_relax_velocity_m_s if point.wet else None
+    for speed in (own, b.relax_velocity_m_s):
         if speed is not None:
             return speed
-    return b["settle_velocity_m_s"]
+    return b.settle_velocity_m_s
 
 
 WET_SLEEP_FIELDS = {"sleep_after_impact_s": "wet_sleep_after_impact_s", "sleep_speed_m_s": "wet_sleep_speed_m_s"}
 """Each sleep setting and the field that overrides it on a wet bed."""
 
 
-def sleep_settings(point: dict[str, Any]) -> dict[str, Any]:
+def sleep_settings(point: PointLike) -> dict[str, Any]:
     """The first look's time (s after the incident grain reaches the surface) and the speed at rest (m/s)
     this point's impact uses: a wet bed's own values where the sweep gives them (shortcuts.wet_sleep_*),
-    else the shared ones. The time is None when no grain sleeps."""
-    sc = point["shortcuts"]
-    wet = point["liquid"]["moisture"] > 0
+    else the shared ones. The time is None when no grain sleeps; both are None on a bed's point (no
+    impact, so nothing to fall asleep after)."""
+    point = as_point(point)
+    if point.is_bed:
+        return dict.fromkeys(WET_SLEEP_FIELDS)
+    sc = point.shortcuts
     out = {}
     for field, wet_field in WET_SLEEP_FIELDS.items():
-        own = sc.get(wet_field) if wet else None
-        out[field] = sc.get(field) if own is None else own
-    if sc.get("sleep_after_impact_s") is None:
+        own = getattr(sc, wet_field) if point.wet else None
+        out[field] = getattr(sc, field) if own is None else own
+    if sc.sleep_after_impact_s is None:
         out["sleep_after_impact_s"] = None
     return out

@@ -42,6 +42,7 @@ from .checksums import file_record, fingerprint
 from .derive import derive_numerics, sleep_settings
 from .process import run_liggghts
 from .render import bed_context, impact_context, render, template_hash
+from .settings import PointLike, as_point
 from .workspace import DONE, FAILED, RUNNING, Workspace, reset_run_dir
 
 if TYPE_CHECKING:
@@ -62,13 +63,13 @@ def execute_bed(ws: Workspace, bed: BedRun) -> dict[str, Any]:
     run_dir = bed.folder(ws)
     attempt = ws.reset(run_dir) + 1
     _bed_inputs(ws, bed, run_dir)
-    num = derive_numerics(bed.point, relaxed=bed.parent is not None)
+    num = derive_numerics(bed.settings, relaxed=bed.parent is not None)
     ctx = bed_context(**bed.deck_inputs(), num=num)
     atomic_write_text(run_dir / bed.deck, render(bed.template, ctx))
     atomic_write_json(run_dir / STATEPOINT, {
         "kind": bed.kind, "id": bed.id, "identity": bed.identity(), "bed_index": bed.index,
         "seed": bed.seed, "point": bed.point, "parent_bed_id": bed.parent.id if bed.parent else None,
-        "numerics": num.as_record(), "shortcuts": shortcuts_record(bed.point, num),
+        "numerics": num.as_record(), "shortcuts": shortcuts_record(bed.settings, num),
         "capillary": ctx["capillary"], "settle": ctx["settle"], **provenance()})
     result, status = launch(ws, run_dir, bed.deck, attempt)
     if result.returncode != 0 or result.error is not None:
@@ -84,7 +85,7 @@ def execute_bed(ws: Workspace, bed: BedRun) -> dict[str, Any]:
 def bed_outputs_problem(bed: BedRun, run_dir: Path) -> str | None:
     """A bed is done only with both files whole: bed.data holding every grain, and bed.restart read
     back by LIGGGHTS (the deck prints how many atoms it found in it)."""
-    n = bed.point["grains"]["count"]
+    n = bed.settings.grains.count
     if not (run_dir / BED_DATA).exists() or not (run_dir / BED_RESTART).exists():
         return "bed.data or bed.restart was not written"
     try:
@@ -100,21 +101,21 @@ def bed_outputs_problem(bed: BedRun, run_dir: Path) -> str | None:
 
 def _bed_inputs(ws: Workspace, bed: BedRun, run_dir: Path) -> None:
     """A relaxed bed reads its parent's grains; a dropped one its seeded loose packing."""
-    g, b = bed.point["grains"], bed.point["bed"]
+    point = bed.settings
+    g, b = point.grains, point.bed
     if bed.parent is not None:
         link(run_dir, ws.bed_dir(bed.parent.id) / BED_DATA, "parent.data")
         return
-    packing = loose_packing(bed.seed, g["count"], g["diameter_mean_m"], g["diameter_std_m"],
-                            g["truncation_sigma"], b["length_diameters"], b["drop_height_diameters"],
-                            version=b.get("loose_packing_version", 1))
-    write_data_file(run_dir / "grains.data", packing, g["density_kg_m3"], bed.point["shortcuts"]["geometry"])
+    packing = loose_packing(bed.seed, g.count, g.diameter_mean_m, g.diameter_std_m, g.truncation_sigma,
+                            b.length_diameters, b.drop_height_diameters, version=b.loose_packing_version)
+    write_data_file(run_dir / "grains.data", packing, g.density_kg_m3, point.shortcuts.geometry)
 
 
 def _packing(bed: BedRun, run_dir: Path) -> dict[str, Any]:
-    g, geometry = bed.point["grains"], bed.point["shortcuts"]["geometry"]
-    atoms = to_plane(read_data_file(run_dir / BED_DATA).atoms, geometry)
-    dmean = g["diameter_mean_m"]
-    length = bed.point["bed"]["length_diameters"] * dmean
+    point = bed.settings
+    atoms = to_plane(read_data_file(run_dir / BED_DATA).atoms, point.shortcuts.geometry)
+    dmean = point.grains.diameter_mean_m
+    length = point.bed.length_diameters * dmean
     return {"grains": int(len(atoms)),
             "depth_diameters": float((atoms.z + atoms.diameter / 2).max() / dmean),
             "packing": packing_stats(atoms.x, atoms.z, atoms.diameter / 2, length, dmean)}
@@ -126,13 +127,13 @@ def execute_impact(ws: Workspace, run: ImpactRun) -> dict[str, Any]:
     attempt = ws.reset(run_dir) + 1
     for name in (BED_DATA, BED_RESTART):
         link(run_dir, ws.bed_dir(run.bed.id) / name, name)
-    num = derive_numerics(run.point)
+    num = derive_numerics(run.settings)
     ctx = impact_context(**run.deck_inputs(), num=num)
     atomic_write_text(run_dir / run.deck, render(run.template, ctx))
     atomic_write_json(run_dir / STATEPOINT, {
         "kind": run.kind, "id": run.id, "identity": run.identity(), "case_id": run.case_id,
         "repeat": run.repeat, "bed_id": run.bed.id, "bed_index": run.bed.index, "seed": run.seed,
-        "point": run.point, "numerics": num.as_record(), "shortcuts": shortcuts_record(run.point, num),
+        "point": run.point, "numerics": num.as_record(), "shortcuts": shortcuts_record(run.settings, num),
         "capillary": ctx["capillary"], "derived": ctx["derived"], "incident": ctx["incident"],
         "n_bed_grains": ctx["n_grains"], **provenance()})
     result, status = launch(ws, run_dir, run.deck, attempt)
@@ -152,12 +153,12 @@ def _impact_problem(run: ImpactRun, run_dir: Path, ctx: dict[str, Any], cost: di
     """A finished impact that blew up (analysis/health.py), or None; `cost` is the log's (RunCost),
     whose kept count is the bed grains the run started with when the frozen shell deleted some;
     `frames` the full dump, read once for the checks and the analysis (None: unreadable)."""
-    g, inc, geometry = run.point["grains"], ctx["incident"], run.point["shortcuts"]["geometry"]
+    g, inc, geometry = run.settings.grains, ctx["incident"], run.settings.shortcuts.geometry
     mass = physics.grain_mass_kg(inc["diameter_m"], inc["density_kg_m3"], geometry)
     budget = 0.5 * mass * inc["speed_m_s"] ** 2 + mass * physics.G_M_S2 * inc["height_m"]
-    kept = cost.get("bed_grains_kept") or g["count"]
+    kept = cost.get("bed_grains_kept") or g.count
     return impact_problem(run_dir / DUMP_FULL, kept + 1, ctx["derived"]["dump_last_steps"], budget,
-                          g["diameter_mean_m"], geometry, snaps=frames)
+                          g.diameter_mean_m, geometry, snaps=frames)
 
 
 def _analyse(run: ImpactRun, run_dir: Path, frames: list | None) -> dict[str, Any]:
@@ -178,20 +179,21 @@ def provenance() -> dict[str, Any]:
             "python": sys.version.split()[0], "host": platform.node(), "template_hash": template_hash()}
 
 
-def shortcuts_record(point: dict[str, Any], num: Any) -> dict[str, Any]:
+def shortcuts_record(point: PointLike, num: Any) -> dict[str, Any]:
     """The modelling shortcuts in force, named, so every table row says what it stands on."""
-    sc = point["shortcuts"]
-    return {"geometry": sc["geometry"], "frozen_depth_diameters": sc.get("frozen_depth_diameters"),
-            "frozen_distance_diameters": sc.get("frozen_distance_diameters"),
-            "frozen_shell_diameters": sc.get("frozen_shell_diameters"),
-            "flight": sc.get("flight", "simulated"),
+    point = as_point(point)
+    sc = point.shortcuts
+    return {"geometry": sc.geometry, "frozen_depth_diameters": sc.frozen_depth_diameters,
+            "frozen_distance_diameters": sc.frozen_distance_diameters,
+            "frozen_shell_diameters": sc.frozen_shell_diameters,
+            "flight": sc.flight,
             **sleep_settings(point),
-            "sleep_again_every_s": sc.get("sleep_again_every_s"),
-            "settle_youngs_modulus_pa": point["bed"].get("settle_youngs_modulus_pa"),
-            "settle_characteristic_velocity_m_s": point["bed"].get("settle_characteristic_velocity_m_s"),
-            "stiffness_policy": point["numerics"]["stiffness_policy"],
+            "sleep_again_every_s": sc.sleep_again_every_s,
+            "settle_youngs_modulus_pa": point.bed.settle_youngs_modulus_pa,
+            "settle_characteristic_velocity_m_s": point.bed.settle_characteristic_velocity_m_s,
+            "stiffness_policy": point.numerics.stiffness_policy,
             "simulated_youngs_modulus_pa": num.youngs_modulus_pa,
-            "physical_youngs_modulus_pa": point["material"]["youngs_modulus_pa"]}
+            "physical_youngs_modulus_pa": point.material.youngs_modulus_pa}
 
 
 def link(run_dir: Path, target: Path, name: str) -> None:

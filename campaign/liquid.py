@@ -31,6 +31,7 @@ from analysis import capillary
 
 from .derive import diameter_range_m
 from .physics import G_M_S2, grain_mass_kg
+from .settings import PointLike, as_point, as_section
 
 REACH_MARGIN = 1.05
 """maxSeparationDistanceRatio is set 5% beyond the largest S_c/(Ri+Rj) of the bed's pairs."""
@@ -62,22 +63,24 @@ class CapillaryBlock:
         return asdict(self)
 
 
-def intended_bridge_volume_m3(liquid: dict[str, Any], grain_density: float, r1: float, r2: float) -> float:
-    """The bridge volume the chosen mapping means for a pair of radii r1, r2 (m)."""
-    if liquid["bridge_volume"] == "paper":
+def intended_bridge_volume_m3(liquid: Any, grain_density: float, r1: float, r2: float) -> float:
+    """The bridge volume the chosen mapping means for a pair of radii r1, r2 (m); `liquid`: the typed
+    section or its dict."""
+    liquid = as_section("liquid", liquid)
+    if liquid.bridge_volume == "paper":
         return capillary.paper_bridge_volume_m3(r1, r2)
     v1, v2 = (4.0 / 3.0 * math.pi * r**3 for r in (r1, r2))
-    return liquid["moisture"] * grain_density / liquid["density_kg_m3"] * (v1 + v2) / liquid["coordination"]
+    return liquid.moisture * grain_density / liquid.density_kg_m3 * (v1 + v2) / liquid.coordination
 
 
-def _model_inputs(liquid: dict[str, Any], grain_density: float, r_mean: float) -> tuple[float, float | None]:
+def _model_inputs(liquid: Any, grain_density: float, r_mean: float) -> tuple[float, float | None]:
     """surfaceLiquidContentInitial and lbVolumeFraction that make the mean pair's bridge intended."""
     target = intended_bridge_volume_m3(liquid, grain_density, r_mean, r_mean)
     v_grain = 4.0 / 3.0 * math.pi * r_mean**3
-    if liquid["model"] == "washino":
-        if liquid["bridge_volume"] == "paper":
+    if liquid.model == "washino":
+        if liquid.bridge_volume == "paper":
             return 0.1, 1.0
-        return liquid["moisture"] * grain_density / liquid["density_kg_m3"], 1.0 / liquid["coordination"]
+        return liquid.moisture * grain_density / liquid.density_kg_m3, 1.0 / liquid.coordination
     g = capillary.easo_bridge_volume_m3(r_mean, r_mean, 1.0, 1.0) / (2 * v_grain)
     return target / (2 * g * v_grain), None
 
@@ -94,38 +97,40 @@ def model_force_n(block_model: str, r1: float, r2: float, gap_m: float, volume: 
     return float(fn(r1, r2, gap_m, volume, gamma, alpha_rad))
 
 
-def bridge_volume_problems(point: dict[str, Any]) -> list[str]:
+def bridge_volume_problems(point: PointLike) -> list[str]:
     """A wet point whose mean pair's bridge is below LIGGGHTS_MIN_BRIDGE_VOLUME_M3: the binary applies
     no capillary force to it (volBond1000 < 1e-14 in its cohesion model), so the case would run dry
     under a wet name, and a w near the smallest float (5e-324) gives no volume at all."""
-    liquid, grains = point["liquid"], point["grains"]
-    if liquid["moisture"] <= 0:
+    point = as_point(point)
+    liquid, grains = point.liquid, point.grains
+    if not point.wet:
         return []
-    r_mean = grains["diameter_mean_m"] / 2
-    rho = grains["density_kg_m3"]
-    volume = model_bridge_volume_m3(liquid["model"], *_model_inputs(liquid, rho, r_mean), r_mean, r_mean)
+    r_mean = grains.diameter_mean_m / 2
+    rho = grains.density_kg_m3
+    volume = model_bridge_volume_m3(liquid.model, *_model_inputs(liquid, rho, r_mean), r_mean, r_mean)
     if volume >= capillary.LIGGGHTS_MIN_BRIDGE_VOLUME_M3:
         return []
     # the volume is proportional to w (the paper's mapping, w-independent, never gets here)
-    per_unit_w = model_bridge_volume_m3(liquid["model"], *_model_inputs({**liquid, "moisture": 1.0}, rho, r_mean),
-                                        r_mean, r_mean)
+    per_unit_w = model_bridge_volume_m3(liquid.model, *_model_inputs(point.with_liquid(moisture=1.0).liquid, rho,
+                                                                      r_mean), r_mean, r_mean)
     smallest = capillary.LIGGGHTS_MIN_BRIDGE_VOLUME_M3 / per_unit_w
-    return [f"liquid.moisture: w = {liquid['moisture']:.3g} gives the mean pair a bridge of {volume:.3g} m^3, below "
+    return [f"liquid.moisture: w = {liquid.moisture:.3g} gives the mean pair a bridge of {volume:.3g} m^3, below "
             f"the {capillary.LIGGGHTS_MIN_BRIDGE_VOLUME_M3:g} m^3 under which LIGGGHTS 3.8.0 applies no capillary "
             f"force: the case would be dry; give 0 or at least {smallest:.2g} for these grains"]
 
 
-def capillary_block(point: dict[str, Any]) -> CapillaryBlock | None:
+def capillary_block(point: PointLike) -> CapillaryBlock | None:
     """The block for a wet point, or None for a dry one (a dry deck carries no cohesion model)."""
-    liquid, grains = point["liquid"], point["grains"]
-    if liquid["moisture"] <= 0:
+    point = as_point(point)
+    liquid, grains = point.liquid, point.grains
+    if not point.wet:
         return None
-    rho = grains["density_kg_m3"]
-    r_mean = grains["diameter_mean_m"] / 2
+    rho = grains.density_kg_m3
+    r_mean = grains.diameter_mean_m / 2
     dmin, dmax = diameter_range_m(grains)
-    model = liquid["model"]
+    model = liquid.model
     slc, f = _model_inputs(liquid, rho, r_mean)
-    alpha = math.radians(liquid["contact_angle_deg"])
+    alpha = math.radians(liquid.contact_angle_deg)
     # Debian's 0.5*theta_i*theta_j (radians): enter sqrt(2 theta) so the model sees theta
     alpha_in_deg = math.degrees(math.sqrt(2.0 * alpha)) if alpha > 0 else 0.0
 
@@ -135,14 +140,14 @@ def capillary_block(point: dict[str, Any]) -> CapillaryBlock | None:
         vb = model_bridge_volume_m3(model, slc, f, r1, r2)
         ratios.append(capillary.rupture_distance_m(vb, alpha) / (r1 + r2))
     vb_mean = model_bridge_volume_m3(model, slc, f, r_mean, r_mean)
-    gamma_phys = liquid["surface_tension_n_m"]
+    gamma_phys = liquid.surface_tension_n_m
     # force at contact of the mean pair (washino: just above contact, its separated branch)
     gap0 = 1e-9 * r_mean if model == "washino" else 0.0
     f_unit = model_force_n(model, r_mean, r_mean, gap0, vb_mean, 1.0, alpha)
     # a disk's weight is per metre of thickness, as its bridge force (LIGGGHTS applies the same force law)
-    weight = grain_mass_kg(2 * r_mean, rho, point["shortcuts"]["geometry"]) * G_M_S2
-    if liquid["cohesion"] == "bond_number":
-        gamma = liquid["target_bond_number"] * weight / f_unit
+    weight = grain_mass_kg(2 * r_mean, rho, point.shortcuts.geometry) * G_M_S2
+    if liquid.cohesion == "bond_number":
+        gamma = liquid.target_bond_number * weight / f_unit
     else:
         gamma = gamma_phys
     easo_ratio = None
@@ -155,13 +160,13 @@ def capillary_block(point: dict[str, Any]) -> CapillaryBlock | None:
         surface_tension_n_m=gamma,
         physical_surface_tension_n_m=gamma_phys,
         contact_angle_input_deg=alpha_in_deg,
-        contact_angle_deg=liquid["contact_angle_deg"],
-        viscosity_pa_s=liquid["viscosity_pa_s"],
-        min_separation_ratio=liquid["min_separation_ratio"],
+        contact_angle_deg=liquid.contact_angle_deg,
+        viscosity_pa_s=liquid.viscosity_pa_s,
+        min_separation_ratio=liquid.min_separation_ratio,
         max_separation_ratio=1.0 + REACH_MARGIN * max(ratios),
         liquid_content=slc,
         lb_volume_fraction=f,
-        transfer=liquid["transfer"],
+        transfer=liquid.transfer,
         bridge_volume_mean_m3=vb_mean,
         rupture_distance_mean_m=capillary.rupture_distance_m(vb_mean, alpha),
         rupture_distance_max_ratio=max(ratios),

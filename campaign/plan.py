@@ -14,10 +14,11 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
-from .derive import simulated_youngs_pa
+from .derive import base_bed_characteristic_velocity_m_s, simulated_youngs_pa
 from .identity import derived_seed, point_id
 from .roles import NOT_BASE_BED, NOT_BED, NOT_RUN, WET_ONLY
 from .runs import BedRun, ImpactRun
+from .settings import as_point
 from .spec import SECTIONS, Sweep, fields_with, sections_with
 
 DRY_UNUSED_FIELDS = fields_with(WET_ONLY)
@@ -88,20 +89,26 @@ def case_points(sweep: Sweep) -> Iterator[dict[str, dict[str, Any]]]:
         yield point
 
 
-def _resolve(point: dict[str, dict[str, Any]], largest_velocity: float) -> dict[str, dict[str, Any]]:
-    """Fill the settings whose null means 'derived from the others', so the id sees real numbers.
+def dry_point(point: dict[str, Any]) -> dict[str, Any]:
+    """The point's dry form: its liquid block is `moisture = 0` alone and its wet-only settings are left
+    out, so dry runs that differ only in what acts on a wet bed are one run (campaign/settings.py reads
+    what is left out as its default)."""
+    dry = {s: ({k: v for k, v in b.items() if (s, k) not in DRY_UNUSED_FIELDS} if isinstance(b, dict) else b)
+           for s, b in point.items()}
+    dry["liquid"] = {"moisture": 0.0}
+    return dry
 
-    A dry point keeps only `liquid.moisture = 0`: the liquid's properties do not act on a dry bed,
-    so dry runs that differ only in them are one run.
-    """
+
+def _resolve(point: dict[str, dict[str, Any]], largest_velocity: float) -> dict[str, dict[str, Any]]:
+    """Fill the settings whose null means 'derived from the others', so the id sees real numbers; a dry
+    point in its dry form (dry_point)."""
     if point["liquid"]["moisture"] == 0:
-        point["liquid"] = {"moisture": 0.0}
-        for section in {s for s, _ in DRY_UNUSED_FIELDS} - {"liquid"}:
-            point[section] = {k: v for k, v in point[section].items() if (section, k) not in DRY_UNUSED_FIELDS}
-    if point["numerics"]["characteristic_velocity_m_s"] is None:
-        point["numerics"]["characteristic_velocity_m_s"] = largest_velocity
-    if point["impact"]["incident_diameter_m"] is None:
-        point["impact"]["incident_diameter_m"] = point["grains"]["diameter_mean_m"]
+        point = dry_point(point)
+    numerics, impact = point["numerics"], point["impact"]
+    if numerics["characteristic_velocity_m_s"] is None:
+        numerics["characteristic_velocity_m_s"] = largest_velocity
+    if impact["incident_diameter_m"] is None:
+        impact["incident_diameter_m"] = point["grains"]["diameter_mean_m"]
     return point
 
 
@@ -126,30 +133,25 @@ def bed_point(point: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
     }
 
 
-def base_bed_characteristic_velocity_m_s(point: dict[str, dict[str, Any]]) -> float:
-    """The characteristic velocity of the base bed's spring: bed.settle_characteristic_velocity_m_s, else
-    the impact's."""
-    own = point["bed"].get("settle_characteristic_velocity_m_s")
-    return point["numerics"]["characteristic_velocity_m_s"] if own is None else own
-
-
 BASE_BED_UNUSED_FIELDS = (*DRY_UNUSED_BED_FIELDS, *(f for _, f in fields_with(NOT_BASE_BED, ("bed",))))
 """Bed settings a base bed, dropped dry and never relaxed, does not use: rungs that differ only in
 them share one base bed (one drop, one packing) instead of dropping the same grains again."""
 
 
-def settle_point(point: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
-    """The dry point of the base bed a point's beds are relaxed from, when the sweep settles soft.
+def settle_numerics(point: dict[str, Any]) -> dict[str, Any]:
+    """The numerics of the base bed a soft-settled point's beds are relaxed from: the settle stiffness and
+    what the spring also depends on, so every impact stiffness (every rung) starts from one packing."""
+    settings = as_point(point)
+    return {"stiffness_policy": "reduced", "reduced_youngs_modulus_pa": settings.bed.settle_youngs_modulus_pa,
+            "characteristic_velocity_m_s": base_bed_characteristic_velocity_m_s(settings)}
 
-    Its numerics hold only the settle stiffness and what the spring also depends on, so every impact
-    stiffness (every rung of a convergence ladder) starts from this one packing.
-    """
-    base = {s: dict(b) for s, b in point.items()}
-    base["liquid"] = {"moisture": 0.0}
+
+def settle_point(point: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """The dry point of the base bed a point's beds are relaxed from, when the sweep settles soft: its
+    numerics are settle_numerics, its bed settings what a base bed uses."""
+    base = dry_point(point)
     base["bed"] = {k: v for k, v in base["bed"].items() if k not in BASE_BED_UNUSED_FIELDS}
-    base["numerics"] = {"stiffness_policy": "reduced",
-                        "reduced_youngs_modulus_pa": point["bed"]["settle_youngs_modulus_pa"],
-                        "characteristic_velocity_m_s": base_bed_characteristic_velocity_m_s(point)}
+    base["numerics"] = settle_numerics(point)
     return base
 
 
@@ -160,46 +162,51 @@ def _add_bed(beds: dict[str, BedRun], sweep: Sweep, bed_index: int, point: dict[
     settle stiffness, a dry bed at another stiffness is relaxed from the soft-settled base bed, and a
     dry bed at the settle stiffness is the base bed itself.
     """
-    wet = point["liquid"]["moisture"] > 0
-    settle_e = point["bed"].get("settle_youngs_modulus_pa")
-    if not wet and settle_e is not None:
-        base = settle_point(point)
-        same_spring = (simulated_youngs_pa(point) == settle_e
-                       and point["numerics"]["characteristic_velocity_m_s"] == base_bed_characteristic_velocity_m_s(point))
-        if point["numerics"] != base["numerics"] and same_spring:
-            return _add_bed(beds, sweep, bed_index, base)
+    settings = as_point(point)
+    wet, settle_e = settings.wet, settings.bed.settle_youngs_modulus_pa
+    is_base = settle_e is not None and point["numerics"] == settle_numerics(point)
+    if not wet and settle_e is not None and not is_base:
+        same_spring = (simulated_youngs_pa(settings) == settle_e and settings.numerics.characteristic_velocity_m_s
+                       == base_bed_characteristic_velocity_m_s(settings))
+        if same_spring:
+            return _add_bed(beds, sweep, bed_index, settle_point(point))
     bpoint = {"sweep_seed": sweep.seed, "bed_index": bed_index, **bed_point(point)}
     bid = point_id(bpoint)
     if bid in beds:
         return bid
     parent = None
-    if wet and point["bed"].get("wet_preparation") == "relax_dry":
-        dry = {s: dict(b) for s, b in point.items()}
-        dry["liquid"] = {"moisture": 0.0}
-        dry["bed"] = {k: v for k, v in dry["bed"].items() if k not in DRY_UNUSED_BED_FIELDS}
-        parent = beds[_add_bed(beds, sweep, bed_index, dry)]
-    elif not wet and settle_e is not None and point["numerics"] != settle_point(point)["numerics"]:
+    if wet and settings.bed.wet_preparation == "relax_dry":
+        parent = beds[_add_bed(beds, sweep, bed_index, dry_point(point))]
+    elif not wet and settle_e is not None and not is_base:
         parent = beds[_add_bed(beds, sweep, bed_index, settle_point(point))]
     beds[bid] = BedRun(id=bid, index=bed_index, seed=derived_seed(sweep.seed, BED_SEED_STREAM, bed_index),
                        point=bpoint, parent=parent)
     return bid
 
 
+def largest_velocity_m_s(sweep: Sweep) -> float:
+    """The largest V_in of any point (the axis's values and the extra cases'): the default spring's."""
+    key = "impact.incident_velocity_m_s"
+    return max([*sweep.impact.incident_velocity_m_s, *(c[key] for c in sweep.extra_cases if key in c)])
+
+
 def make_plan(sweep: Sweep) -> Plan:
     """All beds and impacts of a sweep, deduplicated by id, in a stable order."""
     start = time.monotonic()
-    points = list(case_points(sweep))
-    largest_velocity = max(p["impact"]["incident_velocity_m_s"] for p in points)
+    largest_velocity = largest_velocity_m_s(sweep)
     plan = Plan(sweep=sweep, axes=sweep_axes(sweep))
     beds: dict[str, BedRun] = {}
     seen_impacts: set[str] = set()
-    for point in points:
+    for point in case_points(sweep):
         point = _resolve(point, largest_velocity)
         case_identity = {"sweep_seed": sweep.seed, **run_defining(point)}
         case_id = point_id(case_identity)
-        for repeat in range(point["impact"]["repeats"]):
+        bed_ids: dict[int, str] = {}  # a case's repeats on one bed index share its bed: found once
+        for repeat in range(as_point(point).impact.repeats):
             bed_index = repeat % sweep.bed.count
-            bid = _add_bed(beds, sweep, bed_index, point)
+            if bed_index not in bed_ids:
+                bed_ids[bed_index] = _add_bed(beds, sweep, bed_index, point)
+            bid = bed_ids[bed_index]
             rid = point_id({"case_id": case_id, "repeat": repeat})
             if rid in seen_impacts:
                 continue

@@ -33,6 +33,7 @@ from .derive import (  # noqa: F401  (stiffness_stages_pa: tests/test_shortcuts.
 )
 from .errors import EnvironmentProblem
 from .liquid import capillary_block
+from .settings import Point, PointLike, as_point
 
 TEMPLATE_DIR = Path(os.environ.get("CAMPAIGN_TEMPLATES", Path(__file__).resolve().parent.parent / "templates"))
 
@@ -117,19 +118,19 @@ def template_hash() -> str:
     return h.hexdigest()[:16]
 
 
-def contact_context(point: dict[str, Any], num: DerivedNumerics) -> dict[str, Any]:
-    m = point["material"]
+def contact_context(point: PointLike, num: DerivedNumerics) -> dict[str, Any]:
+    m = as_point(point).material
     return {
         "youngs_modulus_pa": num.youngs_modulus_pa,
-        "poissons_ratio": m["poissons_ratio"],
-        "restitution_coefficient": m["restitution_coefficient"],
-        "friction_coefficient": m["friction_coefficient"],
+        "poissons_ratio": m.poissons_ratio,
+        "restitution_coefficient": m.restitution_coefficient,
+        "friction_coefficient": m.friction_coefficient,
         "characteristic_velocity_m_s": num.characteristic_velocity_m_s,
         "hard_particles": num.hard_particles,
     }
 
 
-def capillary_context(point: dict[str, Any]) -> dict[str, Any] | None:
+def capillary_context(point: PointLike) -> dict[str, Any] | None:
     """The liquid-bridge block for wet points; None keeps a dry deck free of any cohesion model."""
     block = capillary_block(point)
     return None if block is None else block.as_record()
@@ -144,11 +145,12 @@ PLANES = {
 (analysis/plane.py maps the disks' dumps)."""
 
 
-def base_context(point: dict[str, Any], num: DerivedNumerics, run_id: str) -> dict[str, Any]:
+def base_context(point: PointLike, num: DerivedNumerics, run_id: str) -> dict[str, Any]:
     """What the shared partials (header, contact, capillary, liquid_state) need, for any deck."""
+    point = as_point(point)
     return {
         "run_id": run_id,
-        "plane": PLANES[point["shortcuts"]["geometry"]],
+        "plane": PLANES[point.shortcuts.geometry],
         "contact": contact_context(point, num),
         "numerics": {"timestep_s": num.timestep_s, "skin_m": num.skin_m},
         "capillary": capillary_context(point),
@@ -156,25 +158,25 @@ def base_context(point: dict[str, Any], num: DerivedNumerics, run_id: str) -> di
     }
 
 
-def _cooling_loop(point: dict[str, Any], dt: float, chunk_s: float) -> dict[str, Any]:
-    b = point["bed"]
+def _cooling_loop(point: Point, dt: float, chunk_s: float) -> dict[str, Any]:
     return {"chunk_steps": steps_for(chunk_s, dt),
-            "max_chunks": max(1, math.ceil(b["settle_max_time_s"] / chunk_s))}
+            "max_chunks": max(1, math.ceil(point.bed.settle_max_time_s / chunk_s))}
 
 
-def bed_context(point: dict[str, Any], run_id: str, seed: int, parent_point: dict[str, Any] | None = None,
+def bed_context(point: PointLike, run_id: str, seed: int, parent_point: PointLike | None = None,
                 num: DerivedNumerics | None = None) -> dict[str, Any]:
     """A bed is dropped from its loose packing, or relaxed from a parent bed (of parent_point): wetted
     (same E), or brought to a higher E in stages; then cooled by a drag until every grain is slower
     than the threshold, and checked to stay so without the drag. The inputs are plain values
     (runs.BedRun.deck_inputs), so the renderer knows nothing of runs."""
+    point = as_point(point)
     relax = parent_point is not None
     num = num or derive_numerics(point, relaxed=relax)
-    b, g = point["bed"], point["grains"]
+    b, g = point.bed, point.grains
     dt = num.timestep_s
-    mean_mass = physics.grain_mass_kg(g["diameter_mean_m"], g["density_kg_m3"], point["shortcuts"]["geometry"])
-    cooling_time = b["relax_cooling_time_s"] if relax else b["cooling_time_s"]
-    rest_speed = relaxation_rest_speed_m_s(point) if relax else b["settle_velocity_m_s"]
+    mean_mass = physics.grain_mass_kg(g.diameter_mean_m, g.density_kg_m3, point.shortcuts.geometry)
+    cooling_time = b.relax_cooling_time_s if relax else b.cooling_time_s
+    rest_speed = relaxation_rest_speed_m_s(point) if relax else b.settle_velocity_m_s
     stages = []
     if relax:
         parent_e = derive_numerics(parent_point).youngs_modulus_pa
@@ -184,42 +186,43 @@ def bed_context(point: dict[str, Any], run_id: str, seed: int, parent_point: dic
     ctx = base_context(point, num, run_id)
     ctx.update({
         "seed": seed,
-        "n_grains": g["count"],
+        "n_grains": g.count,
         "settle": {
             "velocity_m_s": rest_speed,
-            "max_time_s": b["settle_max_time_s"],
+            "max_time_s": b.settle_max_time_s,
             "cooling_time_s": cooling_time,
             "cooling_gamma_kg_s": mean_mass / cooling_time,
             **_cooling_loop(point, dt, min(SETTLE_CHUNK_S, cooling_time)),
             "drop_steps": steps_for(drop_time_s(point), dt),
             "relax_from_parent": relax,
-            "density_kg_m3": g["density_kg_m3"],
+            "density_kg_m3": g.density_kg_m3,
             "stiffness_stages": stages,
         },
     })
     return ctx
 
 
-def target_x_m(point: dict[str, Any], seed: int) -> float:
+def target_x_m(point: PointLike, seed: int) -> float:
     """A repeat's seeded impact point (seed: the impact's): uniform within the target window around
     the bed centre, m."""
-    dmean = point["grains"]["diameter_mean_m"]
-    length = point["bed"]["length_diameters"] * dmean
-    half = point["impact"]["target_window_diameters"] * dmean / 2.0
+    point = as_point(point)
+    dmean = point.grains.diameter_mean_m
+    length = point.bed.length_diameters * dmean
+    half = point.impact.target_window_diameters * dmean / 2.0
     return length / 2.0 + np.random.default_rng(seed).uniform(-half, half)
 
 
-def output_context(point: dict[str, Any], dt: float) -> dict[str, Any]:
+def output_context(point: PointLike, dt: float) -> dict[str, Any]:
     """Dump intervals in steps (the full dump's divides the run, so its last snapshot is t_end)."""
-    out = point["output"]
-    return {"motion_threshold_m_s": out["motion_threshold_m_s"],
-            "full_every": steps_for(out["full_dump_interval_s"], dt),
-            "motion_every": steps_for(out["motion_dump_interval_s"], dt),
-            "pair_every": (None if out["pair_dump_interval_s"] is None
-                           else steps_for(out["pair_dump_interval_s"], dt))}
+    out = as_point(point).output
+    return {"motion_threshold_m_s": out.motion_threshold_m_s,
+            "full_every": steps_for(out.full_dump_interval_s, dt),
+            "motion_every": steps_for(out.motion_dump_interval_s, dt),
+            "pair_every": (None if out.pair_dump_interval_s is None
+                           else steps_for(out.pair_dump_interval_s, dt))}
 
 
-def impact_context(point: dict[str, Any], run_id: str, bed_id: str, seed: int,
+def impact_context(point: PointLike, run_id: str, bed_id: str, seed: int,
                    num: DerivedNumerics | None = None) -> dict[str, Any]:
     """The impact deck's numbers; the launch is aimed at this repeat's target point (of its seed).
     The inputs are plain values (runs.ImpactRun.deck_inputs); `num` when the caller has derived them.
@@ -228,26 +231,27 @@ def impact_context(point: dict[str, Any], run_id: str, bed_id: str, seed: int,
     the surface window), so the rendered deck depends on the settings alone and any settled bed fits.
     The flight time, and so the launch x, depend only on the launch height above that surface.
     """
+    point = as_point(point)
     num = num or derive_numerics(point)
-    g, imp = point["grains"], point["impact"]
-    dmean = g["diameter_mean_m"]
-    length = point["bed"]["length_diameters"] * dmean
+    g, imp = point.grains, point.impact
+    dmean = g.diameter_mean_m
+    length = point.bed.length_diameters * dmean
     target_x = target_x_m(point, seed)
-    height = imp["launch_height_diameters"] * dmean
-    launch = physics.ballistic_launch(target_x, 0.0, height, imp["incident_diameter_m"] / 2,
-                                      imp["incident_velocity_m_s"], imp["incident_angle_deg"])
+    height = imp.launch_height_diameters * dmean
+    launch = physics.ballistic_launch(target_x, 0.0, height, imp.incident_diameter_m / 2,
+                                      imp.incident_velocity_m_s, imp.incident_angle_deg)
     output = output_context(point, num.timestep_s)
     # whole full-dump intervals, so the last snapshot is t_end (or just after it)
-    steps = impact_steps(imp["t_end_s"], output["full_every"], num.timestep_s)
-    window = point["analysis"]["surface_window_diameters"] * dmean
+    steps = impact_steps(imp.t_end_s, output["full_every"], num.timestep_s)
+    window = point.analysis.surface_window_diameters * dmean
     ctx = base_context(point, num, run_id)
     ctx.update({
         "bed_id": bed_id,
-        "n_grains": g["count"],
-        "incident": {"id": g["count"] + 1, "x_m": float(np.mod(launch.x_m, length)), "height_m": height,
-                     "vx_m_s": launch.vx_m_s, "vz_m_s": launch.vz_m_s, "diameter_m": imp["incident_diameter_m"],
-                     "density_kg_m3": g["density_kg_m3"], "speed_m_s": imp["incident_velocity_m_s"],
-                     "angle_deg": imp["incident_angle_deg"]},
+        "n_grains": g.count,
+        "incident": {"id": g.count + 1, "x_m": float(np.mod(launch.x_m, length)), "height_m": height,
+                     "vx_m_s": launch.vx_m_s, "vz_m_s": launch.vz_m_s, "diameter_m": imp.incident_diameter_m,
+                     "density_kg_m3": g.density_kg_m3, "speed_m_s": imp.incident_velocity_m_s,
+                     "angle_deg": imp.incident_angle_deg},
         "aim": {"x_lo_m": target_x - window / 2, "x_hi_m": target_x + window / 2},
         "impact": {"steps": steps, "box_margin_m": 2 * dmean, "bed_length_m": length,
                    **frozen_context(point, target_x, length),
@@ -282,28 +286,30 @@ def periodic_stretch(center_m: float, half_m: float, length_m: float) -> list[li
     return out
 
 
-def frozen_context(point: dict[str, Any], target_x_m: float, length_m: float) -> dict[str, Any]:
+def frozen_context(point: PointLike, target_x_m: float, length_m: float) -> dict[str, Any]:
     """Which bed grains the impact deck freezes: deeper than a depth below the top grain, and farther
     than a distance from the impact point along x; the mobile stretch as one or two x-intervals, since x
     is periodic. With a frozen shell, the frozen grains beyond it are left out of the impact (`trim`)."""
-    sc, dmean = point["shortcuts"], point["grains"]["diameter_mean_m"]
-    depth, distance = sc["frozen_depth_diameters"], sc.get("frozen_distance_diameters")
+    point = as_point(point)
+    sc, dmean = point.shortcuts, point.grains.diameter_mean_m
+    depth, distance = sc.frozen_depth_diameters, sc.frozen_distance_diameters
     near = [] if distance is None else periodic_stretch(target_x_m, distance * dmean, length_m)
     freezes = depth is not None or bool(near)
     return {"frozen_depth_m": None if depth is None else depth * dmean, "mobile_x_m": near,
             "freezes": freezes, "trim": trim_context(point, target_x_m, length_m) if freezes else None}
 
 
-def trim_context(point: dict[str, Any], target_x_m: float, length_m: float) -> dict[str, Any] | None:
+def trim_context(point: PointLike, target_x_m: float, length_m: float) -> dict[str, Any] | None:
     """The frozen grains no mobile grain can touch, which the deck deletes (None: every frozen grain
     stays): deeper than the shell below the frozen depth, or farther than the shell beyond the mobile
     stretch and deeper than the shell below the top grain, so what lands beyond the stretch still lands
     on the bed's frozen surface."""
-    sc, dmean = point["shortcuts"], point["grains"]["diameter_mean_m"]
-    shell = sc.get("frozen_shell_diameters")
+    point = as_point(point)
+    sc, dmean = point.shortcuts, point.grains.diameter_mean_m
+    shell = sc.frozen_shell_diameters
     if shell is None:
         return None
-    depth, distance = sc["frozen_depth_diameters"], sc.get("frozen_distance_diameters")
+    depth, distance = sc.frozen_depth_diameters, sc.frozen_distance_diameters
     kept_x = [] if distance is None else periodic_stretch(target_x_m, (distance + shell) * dmean, length_m)
     deep = None if depth is None else (depth + shell) * dmean
     if deep is None and not kept_x:
@@ -311,13 +317,13 @@ def trim_context(point: dict[str, Any], target_x_m: float, length_m: float) -> d
     return {"shell_m": shell * dmean, "deep_m": deep, "kept_x_m": kept_x}
 
 
-def sleep_context(point: dict[str, Any], timestep_s: float, flight_time_s: float,
+def sleep_context(point: PointLike, timestep_s: float, flight_time_s: float,
                   end_step: int) -> dict[str, Any] | None:
     """The step on which the grains at rest fall asleep, and the steps of the later looks; None when none
     sleep (also when that is past the end). Steps count from the launch (the deck's reset_timestep), so
     the first is `sleep_after_impact_s` after the exact flight time to the surface, whatever step the
     closed-form flight starts on; then every `sleep_again_every_s` before the end."""
-    sc = point["shortcuts"]
+    point = as_point(point)
     chosen = sleep_settings(point)
     after = chosen["sleep_after_impact_s"]
     if after is None:
@@ -325,7 +331,7 @@ def sleep_context(point: dict[str, Any], timestep_s: float, flight_time_s: float
     step = steps_for(flight_time_s + after, timestep_s)
     if step >= end_step:
         return None
-    every = sc.get("sleep_again_every_s")
+    every = point.shortcuts.sleep_again_every_s
     looks = [step]
     if every is not None:
         gap = max(1, steps_for(every, timestep_s))
@@ -343,17 +349,18 @@ FLIGHT_CLEARANCE_DIAMETERS = 0.5
 largest bridge reach: the incident grain cannot touch nor bridge to any grain before that."""
 
 
-def flight_context(point: dict[str, Any], num: DerivedNumerics, capillary: dict[str, Any] | None) -> dict[str, Any] | None:
+def flight_context(point: PointLike, num: DerivedNumerics, capillary: dict[str, Any] | None) -> dict[str, Any] | None:
     """What the deck needs to start the incident grain at the end of its exact free flight; None when
     LIGGGHTS integrates the flight."""
-    if point["shortcuts"].get("flight", "simulated") != "closed_form":
+    point = as_point(point)
+    if point.shortcuts.flight != "closed_form":
         return None
-    clearance = FLIGHT_CLEARANCE_DIAMETERS * point["grains"]["diameter_mean_m"]
+    incident_diameter_m = point.impact.incident_diameter_m
+    clearance = FLIGHT_CLEARANCE_DIAMETERS * point.grains.diameter_mean_m
     if capillary is not None:
         reach = capillary["max_separation_ratio"] - 1.0
-        clearance += reach * (point["impact"]["incident_diameter_m"] + num.diameter_max_m) / 2
-    return {"clearance_m": clearance, "radius_m": point["impact"]["incident_diameter_m"] / 2,
-            "timestep_s": num.timestep_s}
+        clearance += reach * (incident_diameter_m + num.diameter_max_m) / 2
+    return {"clearance_m": clearance, "radius_m": incident_diameter_m / 2, "timestep_s": num.timestep_s}
 
 
 def render(template: str, context: dict[str, Any]) -> str:

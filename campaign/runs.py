@@ -14,6 +14,7 @@ the checksums of what it made, so a folder whose content is not the plan's run o
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar
 
@@ -28,12 +29,26 @@ from analysis.files import (
     DUMP_SLEEPERS,
 )
 
+from .settings import Point, as_point
+
 if TYPE_CHECKING:
     from .workspace import Workspace
 
 
+class _Settled:
+    """A run's typed settings (campaign/settings.py), built on first use and kept: planning a large sweep
+    never pays for a view only the runs that execute read. (functools.cached_property writes the
+    instance's __dict__, which a frozen dataclass allows.)"""
+
+    point: dict[str, Any]
+
+    @cached_property
+    def settings(self) -> Point:
+        return as_point(self.point)
+
+
 @dataclass(frozen=True)
-class BedRun:
+class BedRun(_Settled):
     """A settled bed; `parent` is the bed it is made from (its dry bed, or its soft-settled base)."""
 
     id: str
@@ -68,12 +83,12 @@ class BedRun:
 
     def deck_inputs(self) -> dict[str, Any]:
         """What campaign/render.bed_context takes: the renderer sees plain values, not the run."""
-        return {"point": self.point, "run_id": self.id, "seed": self.seed,
-                "parent_point": None if self.parent is None else self.parent.point}
+        return {"point": self.settings, "run_id": self.id, "seed": self.seed,
+                "parent_point": None if self.parent is None else self.parent.settings}
 
 
 @dataclass(frozen=True)
-class ImpactRun:
+class ImpactRun(_Settled):
     """One impact: a case (every setting but the repeat) at one repeat, on its bed."""
 
     id: str
@@ -91,11 +106,11 @@ class ImpactRun:
 
     @property
     def incident_velocity(self) -> float:
-        return self.point["impact"]["incident_velocity_m_s"]
+        return self.settings.impact.incident_velocity_m_s
 
     @property
     def moisture(self) -> float:
-        return self.point["liquid"]["moisture"]
+        return self.settings.liquid.moisture
 
     @property
     def needs(self) -> BedRun:
@@ -110,7 +125,7 @@ class ImpactRun:
 
     def deck_inputs(self) -> dict[str, Any]:
         """What campaign/render.impact_context takes: the renderer sees plain values, not the run."""
-        return {"point": self.point, "run_id": self.id, "bed_id": self.bed.id, "seed": self.seed}
+        return {"point": self.settings, "run_id": self.id, "bed_id": self.bed.id, "seed": self.seed}
 
 
 Run = BedRun | ImpactRun

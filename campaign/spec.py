@@ -26,6 +26,7 @@ from pydantic import (
 )
 
 from analysis.definitions import DEFINITIONS, SPEED_DEFINITIONS
+from analysis.plane import DEFAULT_GEOMETRY, GEOMETRIES
 
 from .errors import SpecError
 from .roles import NOT_BASE_BED, NOT_BED, NOT_RUN, RUNG, RUNG_RESTRICTABLE, WET_ONLY, roles
@@ -382,8 +383,8 @@ class Shortcuts(Section):
 
     section_roles: ClassVar[tuple[str, ...]] = (RUNG,)
 
-    geometry: Literal["monolayer", "disks"] = Field(
-        "monolayer",
+    geometry: Literal[GEOMETRIES] = Field(
+        DEFAULT_GEOMETRY,
         description="monolayer: spheres whose centres stay in the plane y = 0 (x periodic, floor wall), "
         "the 3D stand-in for the paper's 2D disks, with sphere masses; disks: LIGGGHTS `dimension 2` "
         "with `fix enforce2d`, disks of unit thickness as PFC 2D's balls (masses, energies and forces "

@@ -18,7 +18,8 @@ import pandas as pd
 from ..definitions import definitions
 from ..dumps import read_dump, read_dump_stacked
 from ..files import DUMP_FULL, DUMP_INCIDENT, DUMP_MOTION, read_statepoint
-from ..plane import geometry_of, to_plane
+from ..plane import to_plane
+from ..recorded import RecordedRun
 from ..surface import SurfaceProfile, surface_profile
 
 
@@ -60,15 +61,16 @@ class ImpactContext:
     def __init__(self, run_dir: Path, analysis: dict[str, Any] | None = None, full: list | None = None):
         self.run_dir = Path(run_dir)
         self.statepoint = sp = read_statepoint(self.run_dir)
-        self.point = point = sp["point"]
-        self.definitions = definitions({**point["analysis"], **(analysis or {})})
-        self.dt_s = sp["numerics"]["timestep_s"]
-        self.diameter_m = point["grains"]["diameter_mean_m"]
+        self.point = sp["point"]
+        self.recorded = recorded = RecordedRun.of(sp)
+        self.definitions = definitions({**recorded.analysis, **(analysis or {})})
+        self.dt_s = recorded.timestep_s
+        self.diameter_m = recorded.diameter_mean_m
         self.incident_id = int(sp["incident"]["id"])
-        self.geometry = geometry_of(sp)
+        self.geometry = recorded.geometry
         self.length_m = sp["derived"]["bed_length_m"]
         self.target_x_m = sp["derived"]["target_x_m"]
-        self.v_in_m_s = point["impact"]["incident_velocity_m_s"]
+        self.v_in_m_s = recorded.incident_velocity_m_s
         self.full = read_dump(self.run_dir / DUMP_FULL) if full is None else full
         self.first = to_plane(self.full[0].atoms, self.geometry)
         self.last = to_plane(self.full[-1].atoms, self.geometry)

@@ -52,7 +52,7 @@ def _depth(bed: BedRun, pending: set[str]) -> int:
 def _bed_array_name(depth: int, beds: list[BedRun], taken: set[str]) -> str:
     """beds_dry or beds_wet when every bed of the array is dry or wet (the arrays of a sweep whose beds
     are dry, then wetted); beds_stage<d> for other stages (a soft-settled sweep's relaxed beds)."""
-    wet = {b.point["liquid"]["moisture"] > 0 for b in beds}
+    wet = {b.settings.wet for b in beds}
     if wet == {False} and "beds_dry" not in taken:
         return "beds_dry"
     if wet == {True} and "beds_wet" not in taken:
