@@ -195,6 +195,7 @@ def bed_context(point: PointLike, run_id: str, seed: int, parent_point: PointLik
             **_cooling_loop(point, dt, min(SETTLE_CHUNK_S, cooling_time)),
             "drop_steps": steps_for(drop_time_s(point), dt),
             "relax_from_parent": relax,
+            "preparation": b.preparation,
             "density_kg_m3": g.density_kg_m3,
             "stiffness_stages": stages,
         },

@@ -120,7 +120,10 @@ class Material(Section):
 LOOSE_PACKING_VERSIONS = (1,)
 """The loose-packing generators campaign/bedgen.py has (bed.loose_packing_version)."""
 
-ID_NEUTRAL_VALUES = {("bed", "loose_packing_version"): 1}
+BED_PREPARATIONS = ("drop",)
+"""How a base bed is made from its loose packing (bed.preparation; issue 30 adds deposit)."""
+
+ID_NEUTRAL_VALUES = {("bed", "loose_packing_version"): 1, ("bed", "preparation"): "drop"}
 """Settings whose run ids leave out this value rather than their default: the value every workspace's
 ids were made with before the setting existed, which a later default must not take over."""
 
@@ -224,6 +227,13 @@ class Bed(Section):
         "1, rows of grains with random gaps. A changed generator is a new version, never a change of 1, so a "
         "bed id always means the same grains (tests/test_bedgen_pinned.py pins version 1's first grains); "
         "ids leave out version 1, the generator of every bed made before this setting existed",
+    )
+    preparation: Literal[BED_PREPARATIONS] = Field(
+        "drop",
+        description="how a base bed is made from its loose packing: drop, the packing falls onto the floor "
+        "and is cooled by the drag until at rest (drop_height_diameters, drop_time_factor, cooling_time_s). "
+        "A bed made from a parent bed (wetted, or brought to another stiffness) is made from that bed. "
+        "ids leave out drop, the preparation of every bed made before this setting existed",
     )
 
 

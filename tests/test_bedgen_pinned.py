@@ -62,3 +62,13 @@ def test_version_1_is_left_out_of_the_ids_and_another_version_would_re_key(sweep
     assert "loose_packing_version" not in identity(bed.point)["bed"]
     other = {**bed.point, "bed": {**bed.point["bed"], "loose_packing_version": 2}}
     assert point_id(other) != bed.id
+
+
+def test_preparation_drop_is_recorded_and_left_out_of_the_ids(sweep_dict):
+    """bed.preparation (drop, the only one yet) keys no run: every id made before it existed stays."""
+    from campaign.render import bed_context
+
+    bed = make_plan(parse_sweep(sweep_dict)).beds[0]
+    assert bed.point["bed"]["preparation"] == "drop" and bed.settings.bed.preparation == "drop"
+    assert "preparation" not in identity(bed.point)["bed"]
+    assert bed_context(**bed.deck_inputs())["settle"]["preparation"] == "drop"  # the bed statepoint's settle record
