@@ -29,6 +29,7 @@ import numpy as np
 import pandas as pd
 from markupsafe import Markup
 
+from .claims import CONTRADICTED, NOT_REPRODUCED, NOT_SHOWN, NOT_TESTABLE, REPRODUCED
 from .convergence import TOLERANCE
 from .figures import FIGURE_FILES, META_FILE, draw_all, extra_axes, fmt_ms
 from .files import FIGURES, STATUS, SWEEP, TABLES, atomic_write_text, impacts_dir, read_json
@@ -97,7 +98,7 @@ CAPTIONS: dict[str, str] = {
 
 _ORDER = ["grains_speed", "contact_forces", "force_chains", "energy_ratio", "e_r", "v_ej", "n_ej", "ejecta_hist"]
 _IMPACT_FIGURES = {FIGURE_FILES[k] for k in ("grains_speed", "contact_forces", "force_chains")}
-_VERDICT_CLASS = {"reproduced": "ok", "not reproduced": "no", "not testable here": "na"}
+_VERDICT_CLASS = {REPRODUCED: "ok", CONTRADICTED: "no", NOT_SHOWN: "open", NOT_REPRODUCED: "no", NOT_TESTABLE: "na"}
 #: Columns of the beds table the report shows, with their headers.
 _BED_COLUMNS = {"bed_id": "bed", "moisture": "w (kg/kg)", "youngs_modulus_pa": "E (Pa)",
                 "packing.porosity": "porosity (–)", "packing.coordination": "coordination (–)",
@@ -176,7 +177,8 @@ def summary_display_table(summary: pd.DataFrame) -> pd.DataFrame:
 
 def claims_rows(claims: pd.DataFrame) -> list[dict[str, str]]:
     """The claims table as the report shows it: verdict and its cell class, the statement and its
-    section, the test, the measured value with its interval and n, the paper's value, why."""
+    section, the test, the measured value with its interval and n, the paper's value, why, and what
+    would decide it (detectable effect at this n; impact points needed)."""
     rows = []
     for _, c in claims.iterrows():
         value = "–"
@@ -185,8 +187,18 @@ def claims_rows(claims: pd.DataFrame) -> list[dict[str, str]]:
             value = f"{_sig(c.measured)}{interval}, n = {int(c.n)}"
         rows.append({"css": _VERDICT_CLASS.get(c.verdict, "na"), "verdict": str(c.verdict),
                      "statement": str(c.statement), "section": str(c.section), "test": str(c.test),
-                     "value": value, "paper": str(c.paper), "why": str(c.why)})
+                     "value": value, "paper": str(c.paper), "why": str(c.why), "decide": _decide_cell(c)})
     return rows
+
+
+def _decide_cell(c: pd.Series) -> str:
+    """The effect a campaign of this n detects (80% power, two-sided 5%) and the impact points that
+    would decide the claim at the observed effect; '–' where undefined or in a claims.csv without them."""
+    mde, need = c.get("min_detectable_effect"), c.get("points_needed")
+    if not (pd.notna(mde) and math.isfinite(float(mde))):
+        return "–"
+    points = f"; {int(need)} points" if pd.notna(need) and math.isfinite(float(need)) else ""
+    return f"{_sig(mde)}{points}"
 
 
 def experiments_rows(experiments: pd.DataFrame) -> dict[str, Any]:

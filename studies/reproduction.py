@@ -37,7 +37,9 @@ import pandas as pd
 
 from analysis.claims import (
     CLAIMS,
+    CONTRADICTED,
     NOT_REPRODUCED,
+    NOT_SHOWN,
     NOT_TESTABLE,
     REPRODUCED,
     Claim,
@@ -71,7 +73,9 @@ RESULT_OBSERVABLES = {name: get(name).header() for name in ("e_r", "n_ej", "v_ej
 MOISTURE_CLAIM = re.compile(r"_w(_|$)|wet|pulled_back|tension_chains|crater")
 """Claim ids that concern moisture (``_w`` as a word: ``e_r_rises_with_v`` is a dry claim)."""
 
-VERDICTS = (REPRODUCED, NOT_REPRODUCED, NOT_TESTABLE)
+VERDICTS = (REPRODUCED, CONTRADICTED, NOT_SHOWN, NOT_TESTABLE)
+"""The verdicts counted; NOT_REPRODUCED, the two-way word of an older claims.csv, only where one has it."""
+NOT_DECIDED_OR_AGAINST = (CONTRADICTED, NOT_SHOWN, NOT_REPRODUCED)
 
 FIGURE_KEYS = ("energy_ratio", "e_r", "v_ej", "n_ej", "grains_speed", "force_chains")
 """Figures copied per workspace, in priority order: the budget drops the last ones first."""
@@ -424,7 +428,16 @@ def claim_cell(row: pd.Series | None, missing: str) -> str:
     if value and _finite(row.get("n_points")):  # the interval is over these impact points
         value += f" on {int(float(row.n_points))} points"
     why = f" ({row.why})" if row.verdict == NOT_TESTABLE and isinstance(row.get("why"), str) and row.why else ""
-    return f"{value + ', ' if value else ''}**{row.verdict}**{why}"
+    return f"{value + ', ' if value else ''}**{row.verdict}**{why}{would_decide(row)}"
+
+
+def would_decide(row: pd.Series) -> str:
+    """An undecided claim's detectable effect at its n and the impact points that would decide it (a
+    claims.csv from before these columns: nothing)."""
+    if row.verdict != NOT_SHOWN or not _finite(row.get("min_detectable_effect")):
+        return ""
+    need = f", {int(float(row.points_needed))} points to decide" if _finite(row.get("points_needed")) else ""
+    return f" (detectable {float(row.min_detectable_effect):.3g}{need})"
 
 
 def which_regime(verdicts: dict[str, str | None]) -> str:
@@ -435,7 +448,7 @@ def which_regime(verdicts: dict[str, str | None]) -> str:
         return "both"
     if reproduced:
         return " and ".join(reproduced)
-    if any(v == NOT_REPRODUCED for v in verdicts.values()):
+    if any(v in NOT_DECIDED_OR_AGAINST for v in verdicts.values()):
         return "neither"
     return "not testable"
 
@@ -473,7 +486,8 @@ def side_by_side(claims: dict[str, pd.DataFrame | None], missing: dict[str, str]
 def verdict_counts(claims: dict[str, pd.DataFrame | None]) -> list[str]:
     """How many claims each regime reproduces, fails and cannot test."""
     rows = []
-    for verdict in VERDICTS:
+    older = any(t is not None and (t.verdict == NOT_REPRODUCED).any() for t in claims.values())
+    for verdict in VERDICTS + ((NOT_REPRODUCED,) if older else ()):
         rows.append([verdict, *[str(0 if t is None else int((t.verdict == verdict).sum())) for t in claims.values()]])
     rows.append(["total", *[str(0 if t is None else len(t)) for t in claims.values()]])
     return md_table(["verdict", *claims], rows)
@@ -486,8 +500,10 @@ def claims_section(workspaces: dict[str, Workspace]) -> list[str]:
     notes = [note for _, note in pairs.values() if note]
     lines = ["## The paper's claims, side by side", "",
              "Each cell: measured [95% interval] n, **verdict** (analysis/claims.py: reproduced when the "
-             "interval agrees with the paper, not reproduced when it disagrees or shows no effect where the paper "
-             "reports one, not testable here when the campaign lacks what the test needs).", ""]
+             "interval lies where the paper says, contradicted when it excludes the paper's value or direction, "
+             "not shown when it holds both (undecided at this n: the effect detectable at this n and the impact "
+             "points that would decide it follow), not testable here when the campaign lacks what the test "
+             "needs).", ""]
     lines += [f"- {n}" for n in notes] + ([""] if notes else [])
     if all(t is None for t in claims.values()):
         return lines
@@ -554,12 +570,14 @@ def bond_sentence(cid: str, statement: str, verdicts: dict[float, str]) -> str:
     def at(verdict: str) -> str:
         return ", ".join(f"{b:g}" for b, v in verdicts.items() if v == verdict)
 
-    yes, no, untestable = at(REPRODUCED), at(NOT_REPRODUCED), at(NOT_TESTABLE)
-    rest = "; ".join(p for p in (f"not reproduced at {no}" if no else "",
-                                 f"not testable at {untestable}" if untestable else "") if p)
+    yes = at(REPRODUCED)
+    parts = [(f"{word} at {where}" if where else "") for word, where in
+             (("contradicted", at(CONTRADICTED)), ("not shown", at(NOT_SHOWN)),
+              ("not reproduced", at(NOT_REPRODUCED)), ("not testable", at(NOT_TESTABLE)))]
+    rest = "; ".join(p for p in parts if p)
     if yes:
         return f"`{cid}` ({statement}): reproduced at Bond {yes}" + (f"; {rest}." if rest else " (every Bond number).")
-    if no:
+    if any(parts[:3]):
         return f"`{cid}` ({statement}): no Bond number reproduces it ({rest})."
     return f"`{cid}` ({statement}): not testable at any Bond number of the scan."
 

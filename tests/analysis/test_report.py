@@ -149,6 +149,9 @@ CLAIMS = pd.DataFrame([
     {"id": "b", "section": "3.1", "statement": "N_ej falls with w", "observable": "n_ej", "test": "paired slope",
      "paper": "< 0", "measured": np.nan, "ci95_low": np.nan, "ci95_high": np.nan, "n": 1,
      "verdict": "not testable here", "why": "too few values"},
+    {"id": "c", "section": "3.2", "statement": "P rises", "observable": "energy_ratio", "test": "paired",
+     "paper": "> 0", "measured": 0.2, "ci95_low": -0.1, "ci95_high": 0.5, "n": 20, "verdict": "not shown",
+     "why": "undecided", "min_detectable_effect": 0.42, "points_needed": 23.0},
 ])
 
 CONVERGENCE_MD = """| rung | vs | settings | CPU s/impact | speedup | e_r |
@@ -175,6 +178,7 @@ def test_report_template_sections_and_escaping(tmp_path, fast):
     assert "<script>" not in text and "e_r &lt;script&gt;alert(1)&lt;/script&gt; &amp; friends" in text
     assert '<td class="ok">reproduced</td>' in text and '<td class="na">not testable here</td>' in text
     assert "0.551 [0.500, 0.600], n = 12" in text
+    assert '<td class="open">not shown</td>' in text and "<td>0.420; 23 points</td>" in text
     # speed against error: the figure and the Markdown table as an HTML table (escaped, no separator row)
     assert "Speed against error" in text and "figures/convergence.png" in p.imgs
     conv = text[text.index("Speed against error"):text.index("<h2>Tables")]

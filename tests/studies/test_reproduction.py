@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 from PIL import Image
 
-from analysis.claims import NOT_REPRODUCED, NOT_TESTABLE, REPRODUCED, claims_table
+from analysis.claims import CONTRADICTED, NOT_REPRODUCED, NOT_SHOWN, NOT_TESTABLE, REPRODUCED, claims_table
 from analysis.experiments import experiments_table
 from analysis.tables import summary_table
 from studies import reproduction as rep
@@ -180,13 +180,24 @@ def test_bond_claims_and_sentences():
     per_bond = rep.bond_claims(bond_runs())
     verdicts = {b: dict(zip(t.id, t.verdict)) for b, t in per_bond.items()}
     assert verdicts[10.0]["n_ej_falls_with_w"] == REPRODUCED
-    assert verdicts[1.0]["n_ej_falls_with_w"] == NOT_REPRODUCED
+    assert verdicts[1.0]["n_ej_falls_with_w"] == NOT_SHOWN  # +1, -1, +1, -1: undecided, not against
     assert "e_r_rises_with_v" not in verdicts[1.0]  # a dry claim: not judged per Bond number
     sentence = rep.bond_sentence("n_ej_falls_with_w", "N_ej falls",
                                  {b: verdicts[b]["n_ej_falls_with_w"] for b in per_bond})
-    assert sentence == "`n_ej_falls_with_w` (N_ej falls): reproduced at Bond 10; not reproduced at 1."
-    none = rep.bond_sentence("x", "s", {1.0: NOT_REPRODUCED, 10.0: NOT_TESTABLE})
-    assert none == "`x` (s): no Bond number reproduces it (not reproduced at 1; not testable at 10)."
+    assert sentence == "`n_ej_falls_with_w` (N_ej falls): reproduced at Bond 10; not shown at 1."
+    none = rep.bond_sentence("x", "s", {1.0: CONTRADICTED, 10.0: NOT_TESTABLE, 79.0: NOT_SHOWN})
+    assert none == "`x` (s): no Bond number reproduces it (contradicted at 1; not shown at 79; not testable at 10)."
+    older = rep.bond_sentence("x", "s", {1.0: NOT_REPRODUCED})  # a claims.csv of the two-way verdicts
+    assert older == "`x` (s): no Bond number reproduces it (not reproduced at 1)."
+
+
+def test_an_undecided_cell_says_what_would_decide_it():
+    row = pd.Series({"measured": 0.1, "ci95_low": -0.1, "ci95_high": 0.3, "n": 70, "n_points": 10.0,
+                     "verdict": NOT_SHOWN, "why": "", "min_detectable_effect": 0.28, "points_needed": 41.0})
+    assert rep.claim_cell(row, "-").endswith("**not shown** (detectable 0.28, 41 points to decide)")
+    assert "detectable" not in rep.claim_cell(row.drop(["min_detectable_effect", "points_needed"]), "-")
+    assert "detectable" not in rep.claim_cell(pd.Series({**row.to_dict(), "verdict": REPRODUCED}), "-")
+    assert rep.which_regime({"monolayer": NOT_SHOWN, "disks": CONTRADICTED}) == "neither"
 
 
 # --------------------------------------------------------------------------- missing things, figures, the page
