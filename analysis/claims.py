@@ -673,6 +673,12 @@ CLAIMS: list[Claim] = [
           _paired_claim("crater_area_m2", -1)),
     Claim("crater_depth_rises_with_w", "3.1, 4", "higher moisture slightly increases the crater's depth",
           "crater_depth_m", "paired difference, wettest w minus dry (m)", "> 0 (slight)", _paired_claim("crater_depth_m", +1)),
+    Claim("crater_depth_given_rises_with_w", "3.1, 4", "higher moisture slightly increases the crater's depth",
+          "crater_depth_given_m", "paired difference of the depth, wettest w minus dry, pairs where both have a crater (m)",
+          "> 0 (slight)", _paired_claim("crater_depth_given_m", +1)),
+    Claim("largest_fall_rises_with_w", "3.1, 4", "higher moisture slightly increases the crater's depth",
+          "largest_fall_m", "paired difference of the surface's largest fall in the crater span, no threshold, "
+          "wettest w minus dry (m)", "> 0 (slight)", _paired_claim("largest_fall_m", +1)),
     Claim("dry_compression_only", "3.2", "in a dry bed there are only compression forces",
           "n_tension / (n_tension + n_compression)", "mean over dry impacts, last contact snapshot", "0", _dry_tension_claim),
     Claim("tension_chains_lengthen_with_w", "3.2", "the mean length of tension chains grows significantly with moisture",

@@ -40,6 +40,15 @@ def crater(before: SurfaceProfile, after: SurfaceProfile, target_x_m: float, dep
     return out
 
 
+def largest_fall_m(before: SurfaceProfile, after: SurfaceProfile, target_x_m: float, span_m: float) -> float:
+    """The surface's largest fall over the bins within span_m/2 of target_x (periodic), with no
+    threshold: 0 where nothing fell. A crater depth is 0 wherever no bin passes the crater threshold,
+    so "depth rises with w" would test whether a crater was found; this one measures how far it fell."""
+    gap = np.abs(np.mod(before.x_m - target_x_m + before.length_m / 2, before.length_m) - before.length_m / 2)
+    fall = (before.z_m - after.z_m)[gap <= span_m / 2]
+    return float(max(0.0, fall.max())) if fall.size else math.nan
+
+
 def excavated_area_m2(before: SurfaceProfile, after: SurfaceProfile, target_x_m: float, span_m: float) -> float:
     """The surface's fall where it fell, integrated over the bins within span_m/2 of target_x (periodic)."""
     gap = np.abs(np.mod(before.x_m - target_x_m + before.length_m / 2, before.length_m) - before.length_m / 2)
@@ -58,7 +67,10 @@ class Crater(Family):
         "make that area jump when one bin crosses the threshold (two runs that differ in rounding can give "
         "177 and 3 x 1e-8 m2), so the excavated area (`crater_excavated_area_m2`) is also given: the "
         "surface's fall, where it fell, integrated over `analysis.crater_span_diameters` "
-        "({crater_span_diameters:g} <d>) around the impact point, with no threshold.")
+        "({crater_span_diameters:g} <d>) around the impact point, with no threshold; and its largest fall "
+        "there (`largest_fall_m`), which is not 0 where the crater stayed under the threshold. "
+        "`crater_found` says whether a crater passed the threshold; `crater_depth_given_m` is the depth of "
+        "the impacts that have one (NaN where none), so a mean over impacts is a mean depth of craters.")
     observables = (
         observable("crater_width_m", "m", "crater width", "width of the connected stretch where the surface fell",
                    "summary"),
@@ -70,10 +82,22 @@ class Crater(Family):
         observable("crater_excavated_area_m2", "m2", "excavated area",
                    "the fall, where it fell, integrated over the crater span: no threshold",
                    "summary", "convergence", "headline"),
+        observable("crater_found", "1", "crater found",
+                   "whether a crater passed the depth threshold (1) or not (0)", "summary"),
+        observable("crater_depth_given_m", "m", "crater depth (given one)",
+                   "the crater depth where a crater passed the threshold; NaN where none did", "summary"),
+        observable("largest_fall_m", "m", "largest fall",
+                   "the surface's largest fall within the crater span: no threshold, 0 where nothing fell",
+                   "summary"),
     )
 
     def compute(self, ctx: ImpactContext) -> dict[str, Any]:
         before, after, target = ctx.fine_before, ctx.after, ctx.target_x_m
-        return {**crater(before, after, target, ctx.diameters("crater_depth_diameters")),
-                "crater_excavated_area_m2": excavated_area_m2(before, after, target,
-                                                              ctx.diameters("crater_span_diameters"))}
+        found = crater(before, after, target, ctx.diameters("crater_depth_diameters"))
+        span = ctx.diameters("crater_span_diameters")
+        has_one = found["crater_width_m"] > 0
+        return {**found,
+                "crater_excavated_area_m2": excavated_area_m2(before, after, target, span),
+                "crater_found": int(has_one),
+                "crater_depth_given_m": found["crater_depth_m"] if has_one else math.nan,
+                "largest_fall_m": largest_fall_m(before, after, target, span)}

@@ -397,6 +397,35 @@ def test_returned_fraction_row_is_a_paired_difference():
     assert verdicts(claims_table(runs))["returned_fraction_rises_with_w"] == CONTRADICTED
 
 
+def test_crater_depth_given_a_crater_and_the_largest_fall_decide_what_a_zero_depth_cannot():
+    """Dry impacts all leave a crater; wet ones a deeper crater in a third of the points and, in the
+    rest, a hole under the threshold (depth 0). The depth's paired difference mixes the two and falls;
+    the depth given a crater and the largest fall both rise; with no wet crater at all, the depth given
+    a crater has no pair and is not testable."""
+    rng = np.random.default_rng(4)
+    rows = []
+    for v in (1.0, 3.0, 5.0, 7.0):
+        for r in range(9):
+            dry = 0.5e-3 + rng.normal(0, 2e-5)
+            wet = dry * 1.2 + rng.normal(0, 2e-5)
+            found = r % 3 == 0
+            rows += [{"incident_velocity": v, "moisture": 0.0, "repeat": r, "crater_depth_m": dry,
+                      "crater_depth_given_m": dry, "largest_fall_m": dry},
+                     {"incident_velocity": v, "moisture": 0.03, "repeat": r, "crater_depth_m": wet if found else 0.0,
+                      "crater_depth_given_m": wet if found else math.nan, "largest_fall_m": wet}]
+    runs = pd.DataFrame(rows)
+    got = verdicts(claims_table(runs))
+    assert got["crater_depth_rises_with_w"] == CONTRADICTED
+    assert got["crater_depth_given_rises_with_w"] == REPRODUCED
+    assert got["largest_fall_rises_with_w"] == REPRODUCED
+    runs.loc[runs.moisture > 0, "crater_depth_given_m"] = math.nan
+    runs.loc[runs.moisture > 0, "largest_fall_m"] = runs.loc[runs.moisture == 0, "largest_fall_m"].to_numpy() \
+        + rng.normal(0, 5e-5, int((runs.moisture > 0).sum()))
+    got = verdicts(claims_table(runs))
+    assert got["crater_depth_given_rises_with_w"] == NOT_TESTABLE
+    assert got["largest_fall_rises_with_w"] == NOT_SHOWN
+
+
 # --------------------------------------------------------------------------- pairing on every axis
 
 

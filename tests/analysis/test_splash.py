@@ -134,6 +134,23 @@ def test_crater_of_known_shape():
     assert crater(before, before, centre, 0.25 * D)["crater_width_m"] == 0.0
 
 
+def test_largest_fall_sees_a_hole_under_the_crater_threshold():
+    from analysis.observables.crater import largest_fall_m
+
+    before = flat_surface(0.01)
+    x = before.x_m
+    centre = 0.0125
+    fall = np.where(np.abs(x - centre) < 2 * D, 0.2 * D, 0.0)  # under the 0.25 <d> crater threshold
+    fall[np.abs(x - (centre + 8 * D)) < D] = 0.9 * D  # deeper, but outside a 10 <d> span
+    after = type(before)(x, before.z_m - fall, before.length_m, before.window_m)
+    assert crater(before, after, centre, 0.25 * D)["crater_depth_m"] == 0.0
+    assert largest_fall_m(before, after, centre, 10 * D) == pytest.approx(0.2 * D)
+    assert largest_fall_m(before, after, centre, 20 * D) == pytest.approx(0.9 * D)
+    assert largest_fall_m(before, before, centre, 10 * D) == 0.0  # nothing fell: 0, not a rise
+    risen = type(before)(x, before.z_m + 0.1 * D, before.length_m, before.window_m)
+    assert largest_fall_m(before, risen, centre, 10 * D) == 0.0
+
+
 def test_excavated_area_needs_no_threshold_and_wraps_around_the_bed():
     before = flat_surface(0.01)
     x, w = before.x_m, before.bin_width_m
