@@ -1,3 +1,4 @@
 """Parameter-sweep campaigns of LIGGGHTS grain-bed impact simulations."""
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
+"""The one place the version is set: pyproject.toml reads it, statepoints and `campaign --version` report it."""

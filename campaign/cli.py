@@ -20,9 +20,11 @@ from .errors import EXIT_ENVIRONMENT, EXIT_INTERRUPTED, CampaignError, SpecError
 
 
 def _parser() -> argparse.ArgumentParser:
+    from . import __version__
     from .executors.registry import add_executor_arguments
 
     p = argparse.ArgumentParser(prog="campaign", description=__doc__.splitlines()[0])
+    p.add_argument("--version", action="version", version=f"campaign {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
     def with_sweep(name: str, help_: str) -> argparse.ArgumentParser:

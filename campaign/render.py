@@ -9,9 +9,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import math
-import os
 import re
-from pathlib import Path
 from typing import Any
 
 import jinja2
@@ -33,9 +31,11 @@ from .derive import (  # noqa: F401  (stiffness_stages_pa: tests/campaign/test_s
 )
 from .errors import EnvironmentProblem
 from .liquid import capillary_block
+from .resources import template_dir
 from .settings import Point, PointLike, as_point
 
-TEMPLATE_DIR = Path(os.environ.get("CAMPAIGN_TEMPLATES", Path(__file__).resolve().parent.parent / "templates"))
+TEMPLATE_DIR = template_dir()
+"""The templates of this process (campaign/resources.py: CAMPAIGN_TEMPLATES, else the package data)."""
 
 _ENUM = re.compile(r"[a-z0-9][a-z0-9_/]*")
 """An enumeration-like word, matched whole (fullmatch: `match` with `$` lets a trailing newline through)."""
