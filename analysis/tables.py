@@ -55,6 +55,11 @@ COST_COLUMNS = ["wall_time_s", "cpu_time_s", "peak_memory_mb"]
 only between runs that ran on one machine."""
 
 
+PROVENANCE_COLUMNS = ("binary_version", "template_hash", "seed")
+"""What made a run that its row keeps from the statepoint: the binary's banner, the templates' hash, the
+impact's seed (the rest of the provenance block stays in statepoint.json)."""
+
+
 def run_row(statepoint: dict[str, Any], splash: dict[str, Any], status: dict[str, Any] | None = None) -> dict[str, Any]:
     """Keys first, then every splash scalar, then every state-point setting as section.field, then
     what the run cost."""
@@ -75,6 +80,8 @@ def run_row(statepoint: dict[str, Any], splash: dict[str, Any], status: dict[str
     for key in COST_COLUMNS:
         row[key] = status.get(key)
     row["ran_on"] = status.get("boot_id") or status.get("host") or "unrecorded"
+    for key in PROVENANCE_COLUMNS:
+        row[key] = statepoint.get(key)
     for key, value in (status.get("cost") or {}).items():
         row[f"cost.{key}"] = value
     return row

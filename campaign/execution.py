@@ -41,6 +41,7 @@ from .binary import liggghts_path, version_banner
 from .checksums import file_record, fingerprint
 from .derive import derive_numerics, sleep_settings
 from .process import run_liggghts
+from .provenance import gathered
 from .render import bed_context, impact_context, render, template_hash
 from .settings import PointLike, as_point
 from .workspace import DONE, FAILED, RUNNING, Workspace, reset_run_dir
@@ -174,9 +175,12 @@ _EXECUTE = {"bed": execute_bed, "impact": execute_impact}
 
 
 def provenance() -> dict[str, Any]:
+    """What made the run: the binary and its banner, the tool, the templates, the host; the tool's commit,
+    its dependencies' versions and the binary's checksum and package version (campaign/provenance.py)."""
     binary = liggghts_path()
     return {"binary": binary, "binary_version": version_banner(binary), "campaign_version": __version__,
-            "python": sys.version.split()[0], "host": platform.node(), "template_hash": template_hash()}
+            "python": sys.version.split()[0], "host": platform.node(), "template_hash": template_hash(),
+            **gathered(binary)}
 
 
 def shortcuts_record(point: PointLike, num: Any) -> dict[str, Any]:

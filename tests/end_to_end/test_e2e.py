@@ -15,6 +15,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from campaign import provenance as P
 from campaign.spec import read_yaml
 
 from ..conftest import ROOT, SWEEPS, statuses
@@ -51,6 +52,11 @@ def test_smoke_runs_end_to_end(smoke_ws):
     sp = json.loads(next((ws / "impacts").glob("*/statepoint.json")).read_text())
     assert sp["binary_version"].startswith("LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0")
     assert sp["template_hash"] and sp["shortcuts"]["geometry"] == "monolayer"
+    assert set(sp["dependencies"]) == set(P.DEPENDENCIES) and sp["dependencies"]["numpy"]
+    assert len(sp["binary_sha256"]) == 64 and sp["binary_path"].startswith("/")
+    assert {"campaign_commit", "campaign_dirty", "binary_package_version"} <= set(sp)
+    assert (runs.binary_version == sp["binary_version"]).all() and (runs.template_hash == sp["template_hash"]).all()
+    assert runs.seed.notna().all() and runs.seed.nunique() == runs.repeat.nunique()  # one a repeat: pairs share it
     # and where it ran: the machine since its boot, so costs of two machines are never made a ratio
     boot = Path("/proc/sys/kernel/random/boot_id").read_text().strip()
     assert {s.get("boot_id") for s in statuses(ws).values()} == {boot} and set(runs.ran_on) == {boot}
