@@ -45,6 +45,10 @@ def _parser() -> argparse.ArgumentParser:
     which.add_argument("--impact", metavar="ID", help="impact run id (`campaign plan` lists them)")
     plan = with_sweep("plan", "print the impacts the sweep means, one row each; runs nothing")
     plan.add_argument("--format", choices=["csv", "table"], default="table")
+    find = with_sweep("find", "print the folders (and state) of the impacts whose settings match; runs nothing")
+    find.add_argument("--where", metavar="KEY=VALUE", nargs="+", action="extend", default=None,
+                      help="a setting as section.field (e.g. liquid.target_bond_number=10), or case_id, "
+                      "run_id, repeat, bed_id; numbers compare as numbers; every term must match")
     with_sweep("status", "summarise what the workspace holds for this sweep")
     report = with_sweep("report", "re-analyse finished runs and rebuild the tables and figures, without LIGGGHTS")
     report.add_argument("--tables-only", action="store_true",

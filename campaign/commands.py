@@ -38,13 +38,28 @@ from .workspace import DONE, FAILED, Workspace, atomic_write_json, atomic_write_
 
 
 def cmd_plan(plan: Plan, root: Path, args: argparse.Namespace) -> int:
-    frame = plan_frame(plan)
+    frame = plan_frame(plan, every=args.format == "csv")
     if args.format == "csv":
         frame.to_csv(sys.stdout, index=False)
     else:
         print(f"{len(plan.impacts)} impacts on {len(plan.beds)} beds; axes: "
               + (", ".join(f"{k} ({len(v)})" for k, v in plan.axes.items()) or "none"))
         print(frame.to_string(index=False))
+    return EXIT_OK
+
+
+def cmd_find(plan: Plan, root: Path, args: argparse.Namespace) -> int:
+    """The folders of the impacts whose settings match every --where, finished or not, with their state."""
+    from .find import KEYS, parse_where, select, settings_frame
+
+    frame = settings_frame(plan)
+    where = parse_where(args.where or [], [*KEYS, *(c for c in frame.columns if "." in c)])
+    ws = Workspace(root)
+    found = select(frame, where)
+    for run_id in found.run_id:
+        folder = ws.impact_dir(run_id)
+        print(f"{ws.status(folder).get('state', 'pending'):8s} {folder}")
+    print(f"{len(found)} of {len(frame)} impacts match", file=sys.stderr)
     return EXIT_OK
 
 

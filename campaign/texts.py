@@ -38,7 +38,12 @@ def splash_functions_text(functions: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
-def plan_frame(plan) -> pd.DataFrame:
-    """`campaign plan`: one row per impact."""
-    return pd.DataFrame([{"case_id": r.case_id, "incident_velocity": r.incident_velocity, "moisture": r.moisture,
-                          "repeat": r.repeat, "bed_id": r.bed.id, "run_id": r.id} for r in plan.impacts])
+def plan_frame(plan, every: bool = False) -> pd.DataFrame:
+    """`campaign plan`: one row per impact, its ids, then the settings that vary across the plan (every
+    setting with `every`, what `--format csv` prints), from campaign/find.py's frame."""
+    from .find import SHOWN_AS, settings_frame, varying
+
+    frame = settings_frame(plan)
+    ids = ["case_id", "incident_velocity", "moisture", "repeat", "bed_id", "run_id"]
+    settings = [c for c in frame.columns if "." in c and c not in SHOWN_AS] if every else varying(frame)
+    return frame[ids + settings]
