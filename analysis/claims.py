@@ -697,6 +697,11 @@ CLAIMS: list[Claim] = [
           "returned_fraction", "paired difference of the fraction of the grains that left (above h_lift) that were back "
           "below h_lift by t_end, wettest w minus dry (h_lift lies beyond the bridges' reach)", "> 0",
           _paired_claim("returned_fraction", +1)),
+    Claim("rose_pulled_back_fraction_rises_with_w", "3.2, 4",
+          "wet, grains that left the surface are pulled back by the bridges", "rose_pulled_back_fraction",
+          "paired difference of the fraction of the grains that rose within a bridge's reach "
+          "(analysis.rise_diameters above their own height) that came back sooner than their free flight, "
+          "wettest w minus dry", "> 0", _paired_claim("rose_pulled_back_fraction", +1)),
     Claim("crater_edge_closed_structure", "3.1, 4", "wet, dense contact forces form a closed structure around the crater edge",
           "contact forces near the crater", "visual (Figure 5)", "qualitative",
           _not_testable("a visual statement about Figure 5; the report draws the same figure per moisture level")),

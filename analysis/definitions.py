@@ -14,6 +14,10 @@ DEFINITIONS: dict[str, tuple[Any, str]] = {
     "lift_height_diameters": (
         0.5, "a bed grain has left the surface once its centre rises this far above the pre-impact surface "
         "while moving up, in <d>; a left grain back below it sooner than 0.8 of its free flight was pulled back"),
+    "rise_diameters": (
+        0.1, "a bed grain has risen once its centre is this far above its own height in the first snapshot "
+        "while moving up, in <d>: a rise within a liquid bridge's reach (its rupture distance is 0.19-0.28 <d> "
+        "at w = 0.01-0.03), where the pulled-back fraction is counted"),
     "ejection_speed_definition": (
         "launch", "which speed v_ej averages: launch (ejected grains as they clear the ejection height), "
         "all_left (every grain that left the surface, pulled-back ones included, as it left), t_end (the "

@@ -381,6 +381,7 @@ class Analysis(Section):
     ejection_height_diameters: axis(Num, gt=0) = _definition("ejection_height_diameters")
     surface_window_diameters: axis(Num, gt=0) = _definition("surface_window_diameters")
     lift_height_diameters: axis(Num, gt=0) = _definition("lift_height_diameters")
+    rise_diameters: axis(Num, gt=0) = _definition("rise_diameters")
     ejection_speed_definition: Literal[SPEED_DEFINITIONS] = _definition("ejection_speed_definition")
     crater_depth_diameters: axis(Num, gt=0) = _definition("crater_depth_diameters")
     crater_window_diameters: axis(Num, gt=0) = _definition("crater_window_diameters")

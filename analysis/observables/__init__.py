@@ -25,11 +25,12 @@ from .ejecta import Ejecta
 from .energy import Energy
 from .incident import IncidentGrain
 from .network import ForceNetwork
+from .rises import Rises
 
 __all__ = ["FAMILIES", "REGISTRY", "SHOWN", "Family", "ImpactContext", "Observable", "Plot", "get", "names",
            "measure", "definitions_markdown"]
 
-FAMILIES: tuple[Family, ...] = (IncidentGrain(), Ejecta(), Energy(), Crater(), ForceNetwork())
+FAMILIES: tuple[Family, ...] = (IncidentGrain(), Ejecta(), Rises(), Energy(), Crater(), ForceNetwork())
 """In the order their numbers stand in splash.json and in the columns of tables/runs."""
 
 REGISTRY: dict[str, Observable] = {o.name: o for family in FAMILIES for o in family.observables}

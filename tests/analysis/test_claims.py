@@ -397,6 +397,14 @@ def test_returned_fraction_row_is_a_paired_difference():
     assert verdicts(claims_table(runs))["returned_fraction_rises_with_w"] == CONTRADICTED
 
 
+def test_the_pulled_back_fraction_within_a_bridges_reach_has_three_verdicts():
+    runs = constructed()
+    noise = np.random.default_rng(2).normal(0, 0.02, len(runs))
+    for effect, verdict in ((0.2, REPRODUCED), (-0.2, CONTRADICTED), (0.0, NOT_SHOWN)):
+        runs["rose_pulled_back_fraction"] = 0.3 + np.where(runs.moisture > 0, effect, 0.0) + noise
+        assert verdicts(claims_table(runs))["rose_pulled_back_fraction_rises_with_w"] == verdict, effect
+
+
 def test_crater_depth_given_a_crater_and_the_largest_fall_decide_what_a_zero_depth_cannot():
     """Dry impacts all leave a crater; wet ones a deeper crater in a third of the points and, in the
     rest, a hole under the threshold (depth 0). The depth's paired difference mixes the two and falls;

@@ -719,3 +719,29 @@ def test_a_bridge_across_the_periodic_boundary_is_in_tension(tmp_path):
     assert (out["n_tension"], out["n_compression"]) == (1, 0)
     assert out["tension_total_n"] == pytest.approx(f, rel=1e-9)
     assert out["n_tension_chains_near_crater"] == 1 and out["tension_chain_max_grains"] == 2
+
+
+def test_rises_within_a_bridges_reach_pulled_back_and_escaped():
+    """Four bed grains at z = 1 mm in the first snapshot, rise level 0.1 <d> (25 um): grain 1 rises at
+    0.1 m/s and is back 5 ms later (free flight 20.4 ms: pulled back); grain 2 the same, back 20 ms
+    later (gravity: not pulled back); grain 3 rises 0.05 <d> only; grain 4 rises and leaves the surface.
+    The incident grain (id 9) is never counted."""
+    from analysis.observables.rises import rise_summary, rise_table
+
+    rise = 0.1 * D
+    first = pd.DataFrame({"id": [1, 2, 3, 4, 9], "z": [1e-3] * 4 + [5e-3]})
+    rows = []
+    for gid, back_after in ((1, 0.005), (2, 0.020), (4, None)):
+        rows += [(gid, 0.010, 1e-3 + 2 * rise, 0.1), (gid, 0.011, 1e-3 + 3 * rise, 0.05)]
+        if back_after is not None:
+            rows.append((gid, 0.010 + back_after, 1e-3 + 0.5 * rise, -0.1))
+    rows += [(3, 0.010, 1e-3 + 0.5 * rise, 0.1), (9, 0.0, 4e-3, -1.0), (9, 0.012, 1e-3 + 5 * rise, 0.5)]
+    motion = pd.DataFrame(rows, columns=["id", "time", "z", "vz"])
+    table = rise_table(motion, first, incident_id=9, rise_m=rise)
+    assert list(table.id) == [1, 2, 4]
+    assert list(table.pulled_back) == [True, False, False]
+    summary = rise_summary(table, left_ids=np.array([4]))
+    assert summary == {"n_rose": 3, "n_rose_pulled_back": 1, "rose_pulled_back_fraction": pytest.approx(1 / 3),
+                       "escape_fraction": pytest.approx(1 / 3)}
+    nothing = rise_summary(rise_table(motion[motion.id == 3], first, 9, rise), np.array([], dtype=int))
+    assert nothing["n_rose"] == 0 and math.isnan(nothing["rose_pulled_back_fraction"])
