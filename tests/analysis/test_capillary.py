@@ -397,7 +397,7 @@ def test_no_campaign_import():
     assert names <= {"__future__", "math", "dataclasses", "numpy", "scipy", "constants"}  # analysis.constants: g
 
 
-# -------------------- folded in from tests/analysis/test_capillary.py
+# -------------------- folded in from tests/test_mutants_capillary.py (before the tests mirrored the packages)
 # analysis.capillary where the mutation run found it unchecked: inputs refused one at a time and at their
 # bounds, the toroidal solver's branches, rupture with a contact angle, and the closed forms at theta > 0.
 

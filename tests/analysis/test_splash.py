@@ -219,7 +219,7 @@ def test_crater_from_removed_grains_of_a_lattice(removed):
     assert abs(c["crater_width_m"] - removed * D) <= D
 
 
-# -------------------- folded in from tests/analysis/test_splash.py
+# -------------------- folded in from tests/test_mutants_splash.py (before the tests mirrored the packages)
 # analysis.splash where the mutation run found it unchecked: a constructed run read in both geometries,
 # every number analyse_impact writes, and the edges of the definitions (an exact 1% departure, a grain
 # exactly at a height, a return after exactly 0.8 of the free flight) on scenes made of exact binary numbers.

@@ -65,7 +65,7 @@ def test_written_json_per_moisture(tmp_path):
     assert (tmp_path / "splash_functions.csv").exists()
 
 
-# -------------------- folded in from tests/analysis/test_transport.py
+# -------------------- folded in from tests/test_mutants_transport.py (before the tests mirrored the packages)
 # analysis.transport against independent references (scipy's regression and distributions) and on the
 # edge cases of the fits: too few points, a flat law, non-finite data, grouping with dry cases.
 

@@ -342,7 +342,7 @@ def test_an_empty_panel_says_why_and_every_panel_shares_the_cost_axis(tmp_path):
     assert undefined_note(crater.iloc[0:0]) == "no pair defines it"
 
 
-# -------------------- folded in from tests/campaign/test_converge.py
+# -------------------- folded in from tests/test_converge_binary.py (before the tests mirrored the packages)
 # `campaign converge` on the real binary, end to end on the smoke scene: two time-step rungs on the same
 # bed and impact points give the convergence tables, the Markdown table and the figure, paired by impact.
 

@@ -117,7 +117,7 @@ def test_negative_smallest_grain_is_refused():
     assert numerics_problems(point)[0].startswith("grains.truncation_sigma")
 
 
-# -------------------- folded in from tests/campaign/test_physics.py
+# -------------------- folded in from tests/test_mutants_physics.py (before the tests mirrored the packages)
 # campaign.physics where the mutation run found it unchecked: the Rayleigh time against the Rayleigh wave.
 
 
@@ -143,7 +143,7 @@ def test_rayleigh_time_scales_with_radius_density_and_stiffness():
     assert physics.rayleigh_time_s(1.0e-4, 2650.0, 4 * 7.0e10, 0.3) == pytest.approx(base / 2, rel=1e-12)
 
 
-# -------------------- folded in from tests/campaign/test_physics.py
+# -------------------- folded in from tests/test_binary_physics.py (before the tests mirrored the packages)
 # Physics checked on the real binary, against the closed forms the tool relies on: small, fast scenes.
 #
 # Each test catches a wrong answer that every other test would let through: a rendered contact block,

@@ -150,7 +150,7 @@ def test_an_unknown_role_is_refused():
         roles("shapes_the_moon")
 
 
-# -------------------- folded in from tests/campaign/test_plan.py
+# -------------------- folded in from tests/test_mutants_plan.py (before the tests mirrored the packages)
 # campaign.plan: which beds a plan makes and from which beds they are made (dry, wet, soft-settled).
 
 

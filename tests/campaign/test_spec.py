@@ -330,7 +330,7 @@ def test_the_users_own_file_is_still_quoted(tmp_path):
     assert SECRET in str(err.value) and "not valid YAML" in str(err.value)
 
 
-# -------------------- folded in from tests/campaign/test_spec.py
+# -------------------- folded in from tests/test_mutants_spec.py (before the tests mirrored the packages)
 # campaign.spec helpers the mutation run found unchecked: how values are quoted in messages, the axis and
 # analysis-field builders, which settings a convergence rung may change, and errors naming the file.
 

@@ -431,7 +431,7 @@ def test_draw_all_without_pairs_or_tables(tmp_path, caplog, fast):
     assert F.FIGURE_FILES["energy_ratio"] in meta["skipped"]
 
 
-# -------------------- folded in from tests/analysis/figures/test_figures.py
+# -------------------- folded in from tests/test_figures_intervals.py (before the tests mirrored the packages)
 # Figures 7-10: a case whose 95% interval cannot be estimated (fewer than three values) is an open
 # marker without an error bar, said in the legend; never a t-interval from one or two values.
 
@@ -526,7 +526,7 @@ def test_every_summary_figure_marks_missing_intervals(obs):
     assert drawn[0].open == 1 and drawn[0].filled == 1
 
 
-# -------------------- folded in from tests/analysis/figures/test_figures.py
+# -------------------- folded in from tests/test_figures_panels.py (before the tests mirrored the packages)
 # Figures 4-6 with one panel per moisture level: which runs (one repeat, V_in nearest 5 m/s), at which
 # times (each run's impact time + delay), one shared colour scale, and the record in figures.json; and
 # the package's structure (no campaign import, short functions).

@@ -366,7 +366,7 @@ def test_the_flags_come_from_the_settings_dataclass_with_the_documented_names():
     assert settings_from(given, "slurm", SlurmSettings) == SlurmSettings(time="01:00:00", cpus=4)
 
 
-# -------------------- folded in from tests/campaign/executors/test_slurm.py
+# -------------------- folded in from tests/test_slurm_cluster.py (before the tests mirrored the packages)
 # The SLURM executor on a real one-node cluster (`make slurm-up`; .ci/run brings it up and down).
 #
 # The same runs as the local executor; a cancelled or over-time task is failed with that reason, never
