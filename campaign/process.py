@@ -69,6 +69,12 @@ _LIVE_LOCK = threading.Lock()
 _STOPPING = threading.Event()
 
 
+def reset_stop() -> None:
+    """Let runs start again after kill_running: each campaign run (an executor's `run`) begins with it, so
+    one interrupt in a long-lived process (a Jupyter kernel) does not refuse every later run."""
+    _STOPPING.clear()
+
+
 def kill_running() -> int:
     """Kill every LIGGGHTS process this campaign started that still runs (on Ctrl-C), and start no
     new one; how many were killed."""

@@ -9,11 +9,8 @@ one table here, `ROLES`, so that no executor tests a run's kind.
 
 from __future__ import annotations
 
-import sys
-import threading
-import time
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, ClassVar, Protocol, TextIO
+from typing import TYPE_CHECKING, ClassVar, Protocol
 
 from ..derive import bed_step_problems, numerics_problems
 from ..errors import SpecError
@@ -104,40 +101,3 @@ def preflight(plan: Plan) -> None:
 def unfinished(plan: Plan, ws: Workspace) -> list[Run]:
     """The runs still to do, beds first (in plan order), then impacts."""
     return [r for r in [*plan.beds, *plan.impacts] if not is_done(ws, r)]
-
-
-@dataclass
-class Progress:
-    """Counts of one campaign invocation, printed as one refreshed line."""
-
-    total: int
-    stream: TextIO = field(default_factory=lambda: sys.stderr)
-    done: int = 0
-    failed: int = 0
-    running: int = 0
-    skipped: int = 0
-    start: float = field(default_factory=time.monotonic)
-    wall_times: list[float] = field(default_factory=list)
-    jobs: int = 1
-    _lock: threading.Lock = field(default_factory=threading.Lock)
-
-    def line(self) -> str:
-        elapsed = time.monotonic() - self.start
-        left = self.total - self.done - self.failed - self.skipped
-        if self.wall_times:
-            mean = sum(self.wall_times) / len(self.wall_times)
-            eta = hms(mean * max(left - self.running / 2, 0) / max(self.jobs, 1))
-        else:
-            eta = "?"
-        return (f"runs {self.done + self.skipped}/{self.total} done ({self.skipped} earlier), "
-                f"{self.failed} failed, {self.running} running, elapsed {hms(elapsed)}, eta {eta}")
-
-    def show(self) -> None:
-        with self._lock:
-            end = "\r" if self.stream.isatty() else "\n"
-            print(self.line(), file=self.stream, end=end, flush=True)
-
-
-def hms(seconds: float) -> str:
-    s = int(round(seconds))
-    return f"{s // 3600}:{s % 3600 // 60:02d}:{s % 60:02d}"

@@ -29,7 +29,8 @@ from ..integrity import is_done
 from ..plan import Plan
 from ..workspace import DONE, FAILED, Workspace, atomic_write_json
 from .arrays import ArrayFiles
-from .base import CampaignOutcome, hms
+from .base import CampaignOutcome
+from .display import hms
 from .locks import workspace_lock
 from .scheduler import Scheduler
 from .scripts import write_scripts

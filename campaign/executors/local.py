@@ -15,10 +15,13 @@ from typing import TYPE_CHECKING, Any, ClassVar, TextIO
 
 from ..errors import WorkspaceUnusable
 from ..execution import execute, fail_preparation, fail_unrun
-from ..process import kill_running
+from ..process import kill_running, reset_stop
 from ..runs import Run
 from ..workspace import DONE, os_reason
-from .base import CampaignOutcome, Progress, role, unfinished
+from .base import CampaignOutcome, role, unfinished
+from .display import display_for
+from .progress import Progress
+from .stepping import step_fraction
 
 if TYPE_CHECKING:
     from ..plan import Plan
@@ -66,28 +69,30 @@ class LocalExecutor:
     in_process: ClassVar[bool] = True
 
     def run(self, plan: Plan, ws: Workspace) -> CampaignOutcome:
-        """Run every unfinished bed and impact of the plan with `jobs` LIGGGHTS processes at a time."""
+        """Run every unfinished bed and impact of the plan with `jobs` LIGGGHTS processes at a time.
+
+        The stop flag of an earlier interrupted run in this process (a notebook's kernel) is cleared
+        first: a Ctrl-C stops one campaign run, not every later one."""
+        reset_stop()
         stream = self.stream or sys.stderr  # looked up now: tests swap sys.stderr
         todo = unfinished(plan, ws)
-        progress = Progress(total=len(plan.beds) + len(plan.impacts), stream=stream, jobs=self.jobs)
-        progress.skipped = progress.total - len(todo)
+        progress = Progress(jobs=self.jobs, fraction_of=lambda run: step_fraction(run.folder(ws)))
+        progress.plan([*plan.beds, *plan.impacts], todo)
         schedule = _Schedule.of(todo)
         outcome = CampaignOutcome()
         futures: dict[Future, Run] = {}
-        progress.show()
         pool = ThreadPoolExecutor(max_workers=self.jobs)
         try:
-            self._fill(pool, futures, schedule, ws)
-            while futures:
-                finished, _ = wait(list(futures), return_when=FIRST_COMPLETED)
-                for fut in finished:
-                    self._settle(fut, futures.pop(fut), ws, schedule, outcome, progress)
-                self._fill(pool, futures, schedule, ws)
-                progress.running = len(futures)
-                progress.show()
+            with display_for(progress, stream):
+                self._fill(pool, futures, schedule, ws, progress)
+                while futures:
+                    finished, _ = wait(list(futures), return_when=FIRST_COMPLETED)
+                    for fut in finished:
+                        self._settle(fut, futures.pop(fut), ws, schedule, outcome, progress)
+                    self._fill(pool, futures, schedule, ws, progress)
         except KeyboardInterrupt:
             killed = self._stop(pool, schedule)
-            print(f"\ncampaign: interrupted; stopped {killed} LIGGGHTS run(s), which the next `campaign run` "
+            print(f"campaign: interrupted; stopped {killed} LIGGGHTS run(s), which the next `campaign run` "
                   "starts again", file=stream)
             raise
         except OSError as exc:  # the workspace itself failed (full disk, gone read-only): stop cleanly
@@ -95,8 +100,6 @@ class LocalExecutor:
             raise WorkspaceUnusable(f"{ws.root}: {os_reason(exc)}; stopped the campaign ({killed} run(s) in flight "
                                     "killed): every finished run is kept, the others run again next time") from None
         pool.shutdown(wait=True)
-        if stream.isatty():
-            print(file=stream)
         return outcome
 
     @staticmethod
@@ -107,9 +110,10 @@ class LocalExecutor:
         return killed
 
     def _fill(self, pool: ThreadPoolExecutor, futures: dict[Future, Run], schedule: _Schedule,
-              ws: Workspace) -> None:
+              ws: Workspace, progress: Progress) -> None:
         while schedule.ready and len(futures) < self.jobs:
             run = schedule.next_ready()
+            progress.began(run)
             futures[pool.submit(execute, ws, run)] = run
 
     @staticmethod
@@ -126,10 +130,7 @@ class LocalExecutor:
             status = fail_preparation(ws, run.folder(ws), exc)
         ok = status.get("state") == DONE
         outcome.tool_time_s += status.get("tool_time_s") or 0.0
-        if status.get("wall_time_s") is not None:
-            progress.wall_times.append(status["wall_time_s"])
-        progress.done += ok
-        progress.failed += not ok
+        progress.ended(run, ok, status.get("wall_time_s"))
         dependants = schedule.waiting.pop(run.id, [])
         outcome.book(run, ok)
         if ok:
@@ -141,7 +142,7 @@ class LocalExecutor:
 def _fail_dependants(ws: Workspace, dependants: list[Run], schedule: _Schedule, reason: str,
                      outcome: CampaignOutcome, progress: Progress) -> None:
     for run in dependants:
-        progress.failed += 1
+        progress.ended(run, False)
         fail_unrun(run.folder(ws), reason)
         outcome.book(run, False)
         _fail_dependants(ws, schedule.waiting.pop(run.id, []), schedule, reason, outcome, progress)
