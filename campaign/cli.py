@@ -8,12 +8,14 @@ cannot run LIGGGHTS); it is reported here, in one place.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import os
 import re
 import signal
 import sys
 import threading
+from collections.abc import Iterator
 from pathlib import Path
 
 from .errors import EXIT_ENVIRONMENT, EXIT_INTERRUPTED, CampaignError, SpecError
@@ -123,11 +125,33 @@ def _print_message(line: str, first: str, rest: str) -> None:
         print(rest + part, file=sys.stderr)
 
 
+@contextlib.contextmanager
+def _command_signals() -> Iterator[None]:
+    """The command's signal handlers, for the command's duration only: SIGPIPE as default (`campaign plan
+    ... | head` ends quietly), SIGTERM and SIGHUP as Ctrl-C (stop LIGGGHTS, keep what finished). The
+    previous handlers come back after, so main() called in a long-lived process (a notebook, a test)
+    leaves that process's handlers as they were; the library (campaign.api) installs none."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    signals = (signal.SIGPIPE, signal.SIGTERM, signal.SIGHUP)
+    previous = {s: signal.getsignal(s) for s in signals}
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)
+    for stop in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(stop, _interrupt)
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler if handler is not None else signal.SIG_DFL)
+
+
 def main(argv: list[str] | None = None) -> int:
-    if threading.current_thread() is threading.main_thread():
-        signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # `campaign plan ... | head` ends quietly
-        for stop in (signal.SIGTERM, signal.SIGHUP):  # as Ctrl-C: stop LIGGGHTS, keep what finished
-            signal.signal(stop, _interrupt)
+    with _command_signals():
+        return _main(argv)
+
+
+def _main(argv: list[str] | None) -> int:
     args = _parser().parse_args(argv)
     try:
         return _dispatch(args)

@@ -43,14 +43,15 @@ def headline(progress: Progress, running: list[Running]) -> str:
             f"eta {_eta(progress.eta_s(running=running))}")
 
 
-def kind_lines(progress: Progress, running: list[Running]) -> list[str]:
-    """One line per kind the plan holds: its counts, its own mean wall per run and its own work left."""
+def kind_lines(progress: Progress, running: list[Running], pad: int = 0) -> list[str]:
+    """One line per kind the plan holds: its counts, its own mean wall per run and its own work left
+    (`pad`: the kinds' width, so a terminal's block lines up)."""
     lines = []
     for kind in KINDS:
         x = progress.tallies[kind]
         if x.total:
             busy = sum(r.run.kind == kind for r in running)
-            lines.append(f"{kind + 's':8} {x.done + x.skipped}/{x.total} done, {x.failed} failed, {busy} running, "
+            lines.append(f"{kind + 's':{pad}} {x.done + x.skipped}/{x.total} done, {x.failed} failed, {busy} running, "
                          f"{_per_run(progress.mean_s(kind, running))}, left {_eta(progress.eta_s((kind,), running))}")
     return lines
 
@@ -65,7 +66,7 @@ def where(r: Running) -> str:
 def block(progress: Progress) -> str:
     """The terminal's redrawn block."""
     running = progress.running()
-    return "\n".join([headline(progress, running), *(f"  {line}" for line in kind_lines(progress, running)),
+    return "\n".join([headline(progress, running), *(f"  {line}" for line in kind_lines(progress, running, 8)),
                       *(f"  > {where(r)}" for r in running)])
 
 

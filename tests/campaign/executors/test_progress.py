@@ -117,7 +117,7 @@ def test_plain_mode_prints_one_line_at_start_on_the_timer_and_at_the_end():
     assert len(lines) == 2 and "\r" not in out.getvalue() and "\x1b" not in out.getvalue()
     assert lines[0].startswith("runs 6/12 done (0 earlier), 0 failed, 2 running, elapsed 0:04:45")
     assert lines[1].startswith("runs 6/12 done (0 earlier), 0 failed, 2 running, elapsed 0:04:46")
-    assert "; impacts  4/10 done" in lines[0] and "; running: impact imp4bbbb V_in 6 w 0.03: starting" in lines[0]
+    assert "; impacts 4/10 done" in lines[0] and "; running: impact imp4bbbb V_in 6 w 0.03: starting" in lines[0]
 
 
 def test_plain_mode_repeats_on_its_timer():
