@@ -125,9 +125,12 @@ def follow(scheduler: Scheduler, job_ids: list[str], plan: Plan, ws: Workspace, 
     waiting = _Waiting()
     while True:
         left = scheduler.active(job_ids)
-        states = [ws.status(r.folder(ws)).get("state") for r in [*plan.beds, *plan.impacts]]
+        by_kind = {kind: [ws.status(r.folder(ws)).get("state") for r in runs]
+                   for kind, runs in (("beds", plan.beds), ("impacts", plan.impacts)) if runs}
+        states = [state for kind in by_kind.values() for state in kind]
+        kinds = "; ".join(_kind_counts(kind, of_kind) for kind, of_kind in by_kind.items())
         print(f"{scheduler.name}: {states.count(DONE)}/{total} done, {states.count(FAILED)} failed, "
-              f"{states.count('running')} running; jobs active: {len(left) if left is not None else '?'}; "
+              f"{states.count('running')} running ({kinds}); jobs active: {len(left) if left is not None else '?'}; "
               f"elapsed {hms(time.monotonic() - waiting.start)}", file=err, flush=True)
         waiting.misses = waiting.misses + 1 if left is None else 0
         if left == set() or waiting.misses >= MISSES:
@@ -136,6 +139,11 @@ def follow(scheduler: Scheduler, job_ids: list[str], plan: Plan, ws: Workspace, 
                       file=err)
             return
         time.sleep(poll_s)
+
+
+def _kind_counts(kind: str, states: list) -> str:
+    """One kind's share of a poll's line: beds take minutes and impacts seconds, so they are told apart."""
+    return f"{kind} {states.count(DONE)}/{len(states)} done, {states.count('running')} running"
 
 
 def describe(scheduler: Scheduler, plan: Plan, files: ArrayFiles, sweep_file: Path, root: Path, out: TextIO,
