@@ -21,6 +21,15 @@ from pathlib import Path
 from .errors import EXIT_ENVIRONMENT, EXIT_INTERRUPTED, CampaignError, SpecError
 
 
+def usable_cpus() -> int:
+    """The CPUs this process may run on: in a SLURM allocation or under taskset that is what was
+    granted (sched_getaffinity), not every core of the node (os.cpu_count)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
 def _parser() -> argparse.ArgumentParser:
     from . import __version__
     from .executors.registry import add_executor_arguments
@@ -37,8 +46,8 @@ def _parser() -> argparse.ArgumentParser:
         return sp
 
     run = with_sweep("run", "run every unfinished bed and impact, then write the tables")
-    run.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
-                     help="LIGGGHTS processes at a time (default: number of cores)")
+    run.add_argument("-j", "--jobs", type=int, default=usable_cpus(),
+                     help="LIGGGHTS processes at a time (default: the CPUs this process may use)")
     run.add_argument("--dry-run", action="store_true", help="validate and render what can be rendered; run nothing")
     add_executor_arguments(run, "campaign report")
     one = with_sweep("run-one", "run one bed or impact of the plan (what a scheduler's array task calls)")
@@ -65,8 +74,8 @@ def _parser() -> argparse.ArgumentParser:
     with_sweep("validate", "check the sweep file and the numerics of every point; runs nothing")
     conv = with_sweep("converge", "run the sweep's convergence ladder on the same impacts and write the "
                       "speed-against-error tables and figure")
-    conv.add_argument("-j", "--jobs", type=int, default=os.cpu_count() or 1,
-                      help="LIGGGHTS processes at a time (default: number of cores)")
+    conv.add_argument("-j", "--jobs", type=int, default=usable_cpus(),
+                      help="LIGGGHTS processes at a time (default: the CPUs this process may use)")
     conv.add_argument("--rungs", metavar="NAMES", default=None,
                       help="run only these rungs (comma-separated names or shell patterns, e.g. 'faithful,depth*'); "
                       "the tables still show every rung that has finished runs")

@@ -13,9 +13,11 @@ from dataclasses import field, fields
 from typing import Any
 
 
-def setting(help: str, metavar: str, type: type = str, default: Any = None) -> Any:
-    """A settings field: its default, and what its flag shows in `--help`."""
-    return field(default=default, metadata={"help": help, "metavar": metavar, "type": type})
+def setting(help: str, metavar: str, type: type = str, default: Any = None, repeat: bool = False) -> Any:
+    """A settings field: its default, and what its flag shows in `--help`; `repeat`: the flag may be
+    given again and again, and the field holds every value given, in order (a tuple; default empty)."""
+    return field(default=() if repeat else default,
+                 metadata={"help": help, "metavar": metavar, "type": type, "repeat": repeat})
 
 
 def flag(prefix: str, name: str) -> str:
@@ -31,7 +33,8 @@ def add_flags(parser: argparse.ArgumentParser, prefix: str, settings_type: type)
     for f in fields(settings_type):
         meta = f.metadata
         parser.add_argument(flag(prefix, f.name), dest=_dest(prefix, f.name), metavar=meta["metavar"],
-                            type=meta["type"], default=None, help=meta["help"])
+                            type=meta["type"], default=None, help=meta["help"],
+                            action="append" if meta.get("repeat") else "store")
 
 
 def given_flags(args: argparse.Namespace, prefix: str, settings_type: type) -> list[str]:
@@ -43,4 +46,5 @@ def given_flags(args: argparse.Namespace, prefix: str, settings_type: type) -> l
 def settings_from(args: argparse.Namespace, prefix: str, settings_type: type) -> Any:
     """The settings the command line gave, the dataclass's defaults for the others."""
     given = {f.name: getattr(args, _dest(prefix, f.name), None) for f in fields(settings_type)}
+    given = {k: tuple(v) if isinstance(v, list) else v for k, v in given.items()}
     return settings_type(**{k: v for k, v in given.items() if v is not None})

@@ -31,6 +31,11 @@ _ACCOUNT = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
 _TIME = re.compile(r"(\d{1,2}-)?\d{1,3}:[0-5]\d:[0-5]\d")
 """The option patterns, used with fullmatch only: with `match`, a `$` also matches before a trailing
 newline, and "short\\n" would end a #SBATCH line and start another."""
+_EXTRA = re.compile(r"--[a-z][a-z0-9-]*(=[A-Za-z0-9_.,:=/@+%-]+)?")
+"""An extra #SBATCH option: `--name` or `--name=value`, value without spaces, quotes or shell syntax."""
+_OWN_OPTIONS = ("job-name", "array", "ntasks", "cpus-per-task", "output", "partition", "time", "account")
+"""The #SBATCH options the scripts write themselves (or --slurm-* set): an extra one may not repeat them."""
+_CONTROL = re.compile(r"[\x00-\x1f\x7f]")
 _UNSAFE_IN_SCRIPT_PATH = re.compile(r"[%\\\x00-\x1f\x7f]")
 """Characters a path may not hold in a #SBATCH line: % starts a SLURM filename pattern, sbatch reads
 backslash as an escape even inside quotes, control characters end the line."""
@@ -53,6 +58,13 @@ class SlurmSettings:
     max_array_size: int | None = setting("the cluster's MaxArraySize (default: `scontrol show config`, else "
                                          "1001); larger arrays are split into parts", "N", int)
     """None: read from `scontrol show config`, else SLURM's default 1001."""
+    extra: tuple[str, ...] = setting("an extra #SBATCH option of every array task, e.g. --qos=normal, --mem=4G, "
+                                     "--constraint=avx2, --gres=... (repeatable)", "OPTION", repeat=True)
+    """Written as `#SBATCH <option>` lines after the ones the script sets itself."""
+    setup: tuple[str, ...] = setting("a shell line every array task runs before its run, e.g. "
+                                     "'module load liggghts' or 'source ~/venv/bin/activate' (repeatable)",
+                                     "LINE", repeat=True)
+    """Lines of the task script before `campaign run-one`, in order, as given: the site's own shell."""
 
     def problems(self) -> list[str]:
         out = []
@@ -70,7 +82,23 @@ class SlurmSettings:
             out.append(f"--slurm-throttle {self.throttle!r}: at most this many tasks of an array at once, 1 to 100000")
         if self.max_array_size is not None and not 1 <= self.max_array_size <= 4_000_001:
             out.append(f"--slurm-max-array-size {self.max_array_size!r}: the cluster's MaxArraySize, 1 to 4000001")
+        return out + self._extra_problems() + self._setup_problems()
+
+    def _extra_problems(self) -> list[str]:
+        out = []
+        for option in self.extra:
+            name = option[2:].split("=", 1)[0]
+            if not _EXTRA.fullmatch(option):
+                out.append(f"--slurm-extra {option!r}: an sbatch option as --name or --name=value (letters, digits "
+                           "and _.,:=/@+%- in the value; no spaces or quotes)")
+            elif name in _OWN_OPTIONS:
+                out.append(f"--slurm-extra {option!r}: the scripts set --{name} themselves"
+                           + (f"; use --slurm-{name}" if name in ("partition", "time", "account") else ""))
         return out
+
+    def _setup_problems(self) -> list[str]:
+        return [f"--slurm-setup {line!r}: one shell line, without line breaks or control characters"
+                for line in self.setup if not line.strip() or _CONTROL.search(line)]
 
 
 def script_path_problems(*paths: Path) -> list[str]:

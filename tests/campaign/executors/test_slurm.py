@@ -347,6 +347,39 @@ def test_slurm_options_of_a_study_need_the_slurm_executor_too(tmp_path, capsys):
     assert not ws.exists()  # refused before anything ran
 
 
+def test_extra_sbatch_options_and_setup_lines_reach_every_array_script(tmp_path):
+    ws = tmp_path / "ws"
+    assert slurm_run(ws, "--slurm-extra=--qos=normal", "--slurm-extra=--mem=4G", "--slurm-setup",
+                     "module load liggghts", "--slurm-setup", "source ~/venv/bin/activate") == 0
+    for name in ARRAYS:
+        script = (ws / "slurm" / f"{name}.sh").read_text()
+        assert "#SBATCH --qos=normal\n#SBATCH --mem=4G\n" in script
+        setup = script.index("module load liggghts\nsource ~/venv/bin/activate\n")
+        assert script.index("set -euo pipefail") < setup < script.index("exec ")  # in order, before the run
+
+
+@pytest.mark.parametrize("given, needle", [
+    (["--slurm-extra=--time=01:00:00"], "the scripts set --time themselves; use --slurm-time"),
+    (["--slurm-extra=--array=0-3"], "the scripts set --array themselves"),
+    (["--slurm-extra=qos normal"], "an sbatch option as --name or --name=value"),
+    (["--slurm-extra=--comment=a;rm -rf ~"], "an sbatch option as --name or --name=value"),
+    (["--slurm-setup", "module load x\nexit 0"], "one shell line, without line breaks"),
+])
+def test_bad_extra_options_and_setup_lines_are_refused_before_a_script_is_written(tmp_path, capsys, given, needle):
+    ws = tmp_path / "ws"
+    assert slurm_run(ws, *given) == 2
+    assert needle in capsys.readouterr().err
+    assert not (ws / "slurm").exists()
+
+
+def test_jobs_default_to_the_cpus_this_process_may_use(monkeypatch):
+    from campaign import cli
+
+    monkeypatch.setattr(cli.os, "sched_getaffinity", lambda pid: {0, 3, 5}, raising=False)
+    assert cli.usable_cpus() == 3
+    assert cli._parser().parse_args(["run", str(SMOKE)]).jobs == 3
+
+
 def test_the_flags_come_from_the_settings_dataclass_with_the_documented_names():
     """--slurm-* are made from SlurmSettings' fields: the names the README and users' scripts give, each
     defaulting to None on the command line (so a misplaced one can be named), the dataclass's default after."""
@@ -357,7 +390,7 @@ def test_the_flags_come_from_the_settings_dataclass_with_the_documented_names():
 
     run = _parser().parse_args(["run", str(SMOKE), "--executor", "slurm"])
     flags = ["--slurm-partition", "--slurm-time", "--slurm-account", "--slurm-cpus", "--slurm-throttle",
-             "--slurm-max-array-size"]
+             "--slurm-max-array-size", "--slurm-extra", "--slurm-setup"]
     assert [f"--slurm-{f.name.replace('_', '-')}" for f in fields(SlurmSettings)] == flags
     assert all(getattr(run, flag[2:].replace("-", "_")) is None for flag in flags)
     assert settings_from(run, "slurm", SlurmSettings) == SlurmSettings() and SlurmSettings().cpus == 1
@@ -415,10 +448,13 @@ def local_smoke(tmp_path_factory):
 def test_smoke_through_slurm_gives_the_local_runs(tmp_path, local_smoke):
     ws = tmp_path / "ws"
     result = cluster_campaign("run", str(SWEEPS / "smoke.yaml"), "--workspace", str(ws), "--executor", "slurm",
-                      "--submit", "--wait")
+                      "--submit", "--wait", "--slurm-extra=--comment=campaign-test",
+                      "--slurm-setup", "echo campaign-setup-ran")
     assert result.returncode == 0, result.stderr
     assert "submitted impacts: job" in result.stdout and "6/6 done" in result.stderr
     assert_same_runs(runs_csv(ws), local_smoke)
+    logs = [p.read_text() for p in (ws / "slurm" / "logs").glob("*")]
+    assert logs and all("campaign-setup-ran" in text for text in logs)  # every task ran the setup line
 
 
 @pytest.mark.liggghts
