@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import functools
 import math
 import os
 import re
@@ -17,17 +18,26 @@ import sys
 import threading
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
 from .errors import EXIT_ENVIRONMENT, EXIT_INTERRUPTED, CampaignError, SpecError
 
 
 def usable_cpus() -> int:
-    """The CPUs this process may run on: in a SLURM allocation or under taskset that is what was
+    """The CPUs this process may run on: in a cluster allocation or under taskset that is what was
     granted (sched_getaffinity), not every core of the node (os.cpu_count)."""
     try:
         return max(1, len(os.sched_getaffinity(0)))
     except (AttributeError, OSError):
         return os.cpu_count() or 1
+
+
+def _with_sweep(sub: Any, name: str, help_: str) -> argparse.ArgumentParser:
+    """A subcommand that reads a sweep file and works in a workspace."""
+    sp = sub.add_parser(name, help=help_)
+    sp.add_argument("sweep", type=Path, help="sweep file (YAML)")
+    sp.add_argument("--workspace", type=Path, default=None, help="campaign folder (default: runs/<sweep name>)")
+    return sp
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -37,13 +47,7 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="campaign", description=__doc__.splitlines()[0])
     p.add_argument("--version", action="version", version=f"campaign {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
-
-    def with_sweep(name: str, help_: str) -> argparse.ArgumentParser:
-        sp = sub.add_parser(name, help=help_)
-        sp.add_argument("sweep", type=Path, help="sweep file (YAML)")
-        sp.add_argument("--workspace", type=Path, default=None,
-                        help="campaign folder (default: runs/<sweep name>)")
-        return sp
+    with_sweep = functools.partial(_with_sweep, sub)
 
     run = with_sweep("run", "run every unfinished bed and impact, then write the tables")
     run.add_argument("-j", "--jobs", type=int, default=usable_cpus(),
