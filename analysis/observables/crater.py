@@ -12,13 +12,17 @@ from .base import Family, observable
 from .context import ImpactContext
 
 
+def periodic_distance_m(profile: SurfaceProfile, x_m: float) -> np.ndarray:
+    """Each bin's distance from x_m along the periodic bed, m: the shorter way round."""
+    return np.abs(np.mod(profile.x_m - x_m + profile.length_m / 2, profile.length_m) - profile.length_m / 2)
+
+
 def crater(before: SurfaceProfile, after: SurfaceProfile, target_x_m: float, depth_threshold_m: float) -> dict[str, Any]:
     """Width, depth and area of the connected stretch around target_x where the surface fell."""
     fall = before.z_m - after.z_m
     n = fall.size
     width_bin = before.bin_width_m
-    i0 = int(np.argmin(np.abs(np.mod(before.x_m - target_x_m + before.length_m / 2, before.length_m)
-                               - before.length_m / 2)))
+    i0 = int(np.argmin(periodic_distance_m(before, target_x_m)))
     # start from the deepest bin within 2 bins of the target (the crater may sit just beside it)
     near = [(i0 + k) % n for k in range(-2, 3)]
     start = max(near, key=lambda i: fall[i])
@@ -44,14 +48,14 @@ def largest_fall_m(before: SurfaceProfile, after: SurfaceProfile, target_x_m: fl
     """The surface's largest fall over the bins within span_m/2 of target_x (periodic), with no
     threshold: 0 where nothing fell. A crater depth is 0 wherever no bin passes the crater threshold,
     so "depth rises with w" would test whether a crater was found; this one measures how far it fell."""
-    gap = np.abs(np.mod(before.x_m - target_x_m + before.length_m / 2, before.length_m) - before.length_m / 2)
+    gap = periodic_distance_m(before, target_x_m)
     fall = (before.z_m - after.z_m)[gap <= span_m / 2]
     return float(max(0.0, fall.max())) if fall.size else math.nan
 
 
 def excavated_area_m2(before: SurfaceProfile, after: SurfaceProfile, target_x_m: float, span_m: float) -> float:
     """The surface's fall where it fell, integrated over the bins within span_m/2 of target_x (periodic)."""
-    gap = np.abs(np.mod(before.x_m - target_x_m + before.length_m / 2, before.length_m) - before.length_m / 2)
+    gap = periodic_distance_m(before, target_x_m)
     fall = np.clip(before.z_m - after.z_m, 0.0, None)
     return float(np.sum(fall[gap <= span_m / 2]) * before.bin_width_m)
 
