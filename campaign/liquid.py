@@ -97,6 +97,13 @@ def model_force_n(block_model: str, r1: float, r2: float, gap_m: float, volume: 
     return float(fn(r1, r2, gap_m, volume, gamma, alpha_rad))
 
 
+def mean_pair_bridge_volume_m3(liquid: Any, grains: Any) -> float:
+    """The bridge volume the block gives a pair of mean grains (the model's, not the intended one), m^3."""
+    r_mean = grains.diameter_mean_m / 2
+    slc, f = _model_inputs(liquid, grains.density_kg_m3, r_mean)
+    return model_bridge_volume_m3(liquid.model, slc, f, r_mean, r_mean)
+
+
 def bridge_volume_problems(point: PointLike) -> list[str]:
     """A wet point whose mean pair's bridge is below LIGGGHTS_MIN_BRIDGE_VOLUME_M3: the binary applies
     no capillary force to it (volBond1000 < 1e-14 in its cohesion model), so the case would run dry
@@ -105,14 +112,11 @@ def bridge_volume_problems(point: PointLike) -> list[str]:
     liquid, grains = point.liquid, point.grains
     if not point.wet:
         return []
-    r_mean = grains.diameter_mean_m / 2
-    rho = grains.density_kg_m3
-    volume = model_bridge_volume_m3(liquid.model, *_model_inputs(liquid, rho, r_mean), r_mean, r_mean)
+    volume = mean_pair_bridge_volume_m3(liquid, grains)
     if volume >= capillary.LIGGGHTS_MIN_BRIDGE_VOLUME_M3:
         return []
     # the volume is proportional to w (the paper's mapping, w-independent, never gets here)
-    per_unit_w = model_bridge_volume_m3(liquid.model, *_model_inputs(point.with_liquid(moisture=1.0).liquid, rho,
-                                                                      r_mean), r_mean, r_mean)
+    per_unit_w = mean_pair_bridge_volume_m3(point.with_liquid(moisture=1.0).liquid, grains)
     smallest = capillary.LIGGGHTS_MIN_BRIDGE_VOLUME_M3 / per_unit_w
     return [f"liquid.moisture: w = {liquid.moisture:.3g} gives the mean pair a bridge of {volume:.3g} m^3, below "
             f"the {capillary.LIGGGHTS_MIN_BRIDGE_VOLUME_M3:g} m^3 under which LIGGGHTS 3.8.0 applies no capillary "
@@ -139,7 +143,7 @@ def capillary_block(point: PointLike) -> CapillaryBlock | None:
     for r1, r2 in pairs:
         vb = model_bridge_volume_m3(model, slc, f, r1, r2)
         ratios.append(capillary.rupture_distance_m(vb, alpha) / (r1 + r2))
-    vb_mean = model_bridge_volume_m3(model, slc, f, r_mean, r_mean)
+    vb_mean = mean_pair_bridge_volume_m3(liquid, grains)
     gamma_phys = liquid.surface_tension_n_m
     # force at contact of the mean pair (washino: just above contact, its separated branch)
     gap0 = 1e-9 * r_mean if model == "washino" else 0.0
