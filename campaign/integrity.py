@@ -21,7 +21,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from analysis.files import SPLASH, STATEPOINT, read_json, read_status
+from analysis.files import DONE, SPLASH, STATEPOINT, read_json, read_status
 
 from .checksums import file_problem
 from .identity import identity, point_id
@@ -85,10 +85,11 @@ def statepoint_problem(run: Run, statepoint: dict[str, Any] | None) -> str | Non
         return f"{STATEPOINT}'s point is not a mapping of settings"
 
 
-def damage(ws: Workspace, run: Run) -> str | None:
-    """Why a run whose status says done cannot be trusted any more, or None."""
+def damage(ws: Workspace, run: Run, status: dict[str, Any] | None = None) -> str | None:
+    """Why a run whose status says done cannot be trusted any more, or None; `status` when the caller
+    has read it already."""
     run_dir = run.folder(ws)
-    status = read_status(run_dir)
+    status = read_status(run_dir) if status is None else status
     if status.get("damaged"):
         return str(status["damaged"])
     outputs = status.get("outputs")
@@ -104,13 +105,14 @@ def damage(ws: Workspace, run: Run) -> str | None:
 
 def is_done(ws: Workspace, run: Run) -> bool:
     """Done, by its status, and not damaged: a damaged run is not done, and runs again."""
-    return ws.is_done(run.folder(ws)) and damage(ws, run) is None
+    status = read_status(run.folder(ws))
+    return status.get("state") == DONE and damage(ws, run, status) is None
 
 
-def splash_problem(run_dir: Path) -> str | None:
+def splash_problem(run_dir: Path, status: dict[str, Any] | None = None) -> str | None:
     """Why an impact's splash.json is not the one its analysis wrote (None: it is). A run of an earlier
     version has no record of it: its splash is analysed again, from its checked dumps, to get one."""
-    record = read_status(run_dir).get("splash")
+    record = (read_status(run_dir) if status is None else status).get("splash")
     if record is None:
         return f"no checksum of {SPLASH} recorded"
     if read_json(run_dir / SPLASH) is None:
@@ -134,9 +136,10 @@ def tableable(ws: Workspace, runs: list[Run]) -> tuple[list[Run], dict[str, str]
     left_out: dict[str, str] = {}
     for run in runs:
         run_dir = run.folder(ws)
-        if not ws.is_done(run_dir):
+        status = read_status(run_dir)  # once: damage and the splash check read the same record
+        if status.get("state") != DONE:
             continue
-        why = damage(ws, run) or (splash_problem(run_dir) if run.kind == "impact" else None)
+        why = damage(ws, run, status) or (splash_problem(run_dir, status) if run.kind == "impact" else None)
         if why is None:
             ok.append(run)
         else:

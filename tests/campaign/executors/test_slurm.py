@@ -110,7 +110,7 @@ def test_ids_files_are_the_unfinished_runs_of_the_plan(tmp_path, plan):
 def test_done_runs_are_left_out(tmp_path, plan, capsys, monkeypatch):
     # a status written by hand has no outputs record, which is damage (tests/end_to_end/test_faults.py); this test
     # is about which arrays a done run leaves out, so the runs marked done are taken as whole
-    monkeypatch.setattr("campaign.integrity.damage", lambda ws, run: None)
+    monkeypatch.setattr("campaign.integrity.damage", lambda ws, run, status=None: None)
     ws = tmp_path / "ws"
     assert slurm_run(ws) == 0
     dry_bed = next(b for b in plan.beds if b.parent is None)
