@@ -62,11 +62,13 @@ sweep: setup
 validate: setup
 	$(BIN)/python -m studies.capillary_validation --out docs/capillary_validation.md
 
-# docs/reproduction.md (and docs/figures/reproduction/) from the finished, reported workspaces runs/dun2022,
-# runs/dun2022_disks and runs/bond_scan; reads tables only, never runs LIGGGHTS; a missing one gives a line.
+# docs/reproduction.md (docs/figures/reproduction/, the README's scorecard_counts block) from the finished,
+# reported workspaces runs/dun2022, runs/dun2022_disks and runs/bond_scan; reads tables only, never runs LIGGGHTS; a missing one gives a line.
 reproduction: setup
+	mkdir -p runs
 	$(BIN)/python -m studies.reproduction --monolayer runs/dun2022 --disks runs/dun2022_disks \
-	  --bond-scan runs/bond_scan --out docs/reproduction.md
+	  --bond-scan runs/bond_scan --out docs/reproduction.md --counts-out runs/scorecard_counts.md
+	$(BIN)/python scripts/splice_block.py README.md scorecard_counts runs/scorecard_counts.md
 
 # the README's splash definitions block, from the observables' registry (analysis/observables/), and
 # docs/tables.md, the tables' data dictionary, from the columns.csv that `campaign report` writes for the

@@ -53,6 +53,7 @@ from analysis.figures.summary import extra_axes
 from analysis.files import BEDS, DONE, FIGURES, HISTORY, SWEEP, TABLES, atomic_write_text, read_status
 from analysis.observables import get
 from analysis.tables import MIN_VALUES_FOR_INTERVAL, read_table
+from studies.verdict_changes import changes_section, counts_block
 
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_OUT = ROOT / "docs" / "reproduction.md"
@@ -752,22 +753,32 @@ def figures_section(copies: list[FigureCopy], doc_dir: Path) -> list[str]:
 # --------------------------------------------------------------------------- the page
 
 
+def regime_claims(workspaces: dict[str, Workspace]) -> dict[str, pd.DataFrame | None]:
+    """The claims table of the monolayer and the disks (None where a regime has none)."""
+    return {key: claims_of(workspaces[key])[0] for key in (MONOLAYER.key, DISKS.key)}
+
+
 def markdown(workspaces: dict[str, Workspace], copies: list[FigureCopy], doc_dir: Path, generated: str) -> str:
-    """The whole report, sections in the order of the brief: what, cost, results, claims, Bond scan,
-    experiments, figures."""
+    """The whole report, sections in the order of the brief: what, cost, results, claims, what became of
+    the two-way verdicts, Bond scan, experiments, figures."""
     lines = (title_section(workspaces, generated) + cost_section(workspaces) + results_section(workspaces)
-             + claims_section(workspaces) + bond_section(workspaces[BOND_SCAN.key])
+             + claims_section(workspaces) + changes_section(regime_claims(workspaces), md_table)
+             + bond_section(workspaces[BOND_SCAN.key])
              + experiments_section(workspaces) + figures_section(copies, doc_dir))
     return "\n".join(lines).rstrip() + "\n"
 
 
-def write_report(paths: dict[str, Path], out: Path, generated: str | None = None) -> Path:
-    """Load the workspaces, copy their figures next to `out` and write the markdown; returns `out`."""
+def write_report(paths: dict[str, Path], out: Path, generated: str | None = None,
+                 counts_out: Path | None = None) -> Path:
+    """Load the workspaces, copy their figures next to `out` and write the markdown (and, given
+    `counts_out`, the README's verdict counts block); returns `out`."""
     out = Path(out)
     workspaces = {r.key: load_workspace(r, paths.get(r.key, r.default)) for r in REGIMES}
     copies = copy_figures(workspaces, out.parent / FIGURE_SUBDIR)
     generated = generated or _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
     atomic_write_text(out, markdown(workspaces, copies, out.parent, generated))
+    if counts_out is not None:
+        atomic_write_text(Path(counts_out), counts_block(regime_claims(workspaces)))
     return out
 
 
@@ -777,9 +788,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--disks", type=Path, default=DISKS.default, help="the dun2022_disks workspace")
     ap.add_argument("--bond-scan", type=Path, default=BOND_SCAN.default, help="the bond_scan workspace")
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT, help="the markdown file to write")
+    ap.add_argument("--counts-out", type=Path, default=None,
+                    help="also write the verdict counts per regime (the README's generated scorecard block)")
     args = ap.parse_args(argv)
     out = write_report({MONOLAYER.key: args.monolayer, DISKS.key: args.disks, BOND_SCAN.key: args.bond_scan},
-                       args.out)
+                       args.out, counts_out=args.counts_out)
     print(f"wrote {out}")
     return 0
 
