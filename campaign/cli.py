@@ -200,15 +200,19 @@ def _main(argv: list[str] | None) -> int:
 
 def _dispatch(args: argparse.Namespace) -> int:
     from . import commands
+    from .adaptive_run import adaptive_plan
     from .executors.base import preflight
     from .plan import make_plan
-    from .spec import load_sweep
+    from .spec import adaptive_rule, load_sweep
+    from .workspace import Workspace
 
     sweep = load_sweep(args.sweep)
-    plan = make_plan(sweep)
+    root = _workspace(args, sweep)
+    rule = adaptive_rule(sweep.impact.repeats)
+    plan = make_plan(sweep) if rule is None else adaptive_plan(sweep, Workspace(root), rule)
     preflight(plan)
     handler = getattr(commands, f"cmd_{args.command.replace('-', '_')}")
-    return handler(plan, _workspace(args, sweep), args)
+    return handler(plan, root, args)
 
 
 if __name__ == "__main__":

@@ -25,12 +25,13 @@ from analysis.files import HISTORY, HISTORY_COLUMNS, SPLASH, STATEPOINT, SWEEP
 from analysis.tables import write_frame, write_tables
 from analysis.transport import write_splash_functions
 
+from .adaptive import load_state, rule_of, status_lines
 from .binary import liggghts_path
 from .checksums import file_record
 from .errors import EXIT_OK, EXIT_RUN_FAILED, BinaryMissing, UsageError, WorkspaceBusy
 from .executors.base import CampaignOutcome, Executor, preflight
 from .integrity import damage, is_done, planned_record, splash_problem, tableable
-from .plan import Plan
+from .plan import Plan, points_in
 from .render import require_templates, template_hash
 from .tableset import CAMPAIGN_TABLES, STUDY_TABLES, table_generation
 from .texts import plan_frame, splash_functions_text, summary_text
@@ -117,6 +118,16 @@ def cmd_run(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     require_templates()
     if args.dry_run:
         return _dry_run(plan, ws)
+    rule = rule_of(plan.sweep)
+    if rule is not None:  # rounds of impact points until each case stopped (campaign/adaptive_run.py)
+        from .adaptive_run import run_rounds
+
+        return run_rounds(plan.sweep, ws, rule, lambda p: _run_plan(p, ws, executor, args))
+    return _run_plan(plan, ws, executor, args)
+
+
+def _run_plan(plan: Plan, ws: Workspace, executor: Executor, args: argparse.Namespace) -> int:
+    """One plan run by the executor, then its tables (in process, or once a scheduler's jobs are done)."""
     if executor.in_process:
         liggghts_path()
         return _run_here(plan, ws, executor, args)
@@ -281,7 +292,7 @@ def cmd_run_one(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     from .executors.run_one import run_one
 
     require_templates()
-    return run_one(runnable_plan(plan.sweep), Workspace(root), bed_id=args.bed, impact_id=args.impact)
+    return run_one(runnable_plan(plan.sweep, points_in(plan)), Workspace(root), bed_id=args.bed, impact_id=args.impact)
 
 
 def _dry_run(plan: Plan, ws: Workspace) -> int:
@@ -374,6 +385,8 @@ def cmd_status(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     if not done.empty and done.wall_time_s.notna().any():
         print("\nwall time per run (s): " + ", ".join(
             f"{k} mean {g.wall_time_s.mean():.1f}" for k, g in done.groupby("kind")))
+    if (rule := rule_of(plan.sweep)) is not None:
+        print("\n" + "\n".join(status_lines(load_state(root, rule), rule)))
     return EXIT_OK if failed.empty else EXIT_RUN_FAILED
 
 

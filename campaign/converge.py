@@ -13,6 +13,7 @@ import fnmatch
 import json
 import math
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -122,10 +123,11 @@ def workspace_plan(plan: Plan) -> Plan:
     return make_study(plan.sweep).merged_plan() if plan.sweep.convergence is not None else plan
 
 
-def runnable_plan(sweep: Sweep) -> Plan:
+def runnable_plan(sweep: Sweep, points: Mapping[str, int] | None = None) -> Plan:
     """Every run a job script of this sweep may ask `campaign run-one` for: the sweep's own plan (the
-    arrays of `campaign run`) and a study's every rung (those of `campaign converge --executor slurm`)."""
-    own = make_plan(sweep)
+    arrays of `campaign run`, with an adaptive sweep's rounds so far: `points`, see plan.points_in) and a
+    study's every rung (those of `campaign converge --executor slurm`)."""
+    own = make_plan(sweep, points)
     study = workspace_plan(own)
     if study is own:
         return own

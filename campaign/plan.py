@@ -10,16 +10,18 @@ from __future__ import annotations
 
 import itertools
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
+
+from analysis.sequential import SequentialRule
 
 from .derive import base_bed_characteristic_velocity_m_s, simulated_youngs_pa
 from .identity import derived_seed, point_id
 from .roles import NOT_BASE_BED, NOT_BED, NOT_RUN, WET_ONLY
 from .runs import BedRun, ImpactRun
 from .settings import as_point
-from .spec import SECTIONS, Sweep, fields_with, sections_with
+from .spec import SECTIONS, Sweep, adaptive_rule, fields_with, sections_with
 
 DRY_UNUSED_FIELDS = fields_with(WET_ONLY)
 """Settings only a wet bed uses: a dry point drops them, so setting them re-keys no dry bed or impact
@@ -190,8 +192,34 @@ def largest_velocity_m_s(sweep: Sweep) -> float:
     return max([*sweep.impact.incident_velocity_m_s, *(c[key] for c in sweep.extra_cases if key in c)])
 
 
-def make_plan(sweep: Sweep) -> Plan:
-    """All beds and impacts of a sweep, deduplicated by id, in a stable order."""
+def _sequential(repeats: Any) -> SequentialRule | None:
+    rule = adaptive_rule(repeats)
+    return None if rule is None else SequentialRule(rule.max_points, rule.rounds)
+
+
+def bed_index_of(repeat: int, bed_count: int, repeats: Any) -> int:
+    """The bed a case's impact point `repeat` lands on: repeat mod bed.count; under an adaptive rule each
+    round's new points go to bed.count beds of their own (points on one bed share its surface, so a
+    round that reused round 1's beds would add less information than its count says)."""
+    rule = _sequential(repeats)
+    if rule is None:
+        return repeat % bed_count
+    round_ = next(k for k in range(1, rule.rounds + 1) if repeat < rule.points_after(k))
+    return bed_count * (round_ - 1) + (repeat - rule.points_after(round_ - 1)) % bed_count
+
+
+def points_of_case(repeats: Any, case_id: str, points: Mapping[str, int] | None) -> int:
+    """How many impact points a case has in this plan: its repeats; under an adaptive rule the count its
+    rounds have reached (`points`, from the workspace's adaptive.json), else the first round's."""
+    rule = _sequential(repeats)
+    if rule is None:
+        return repeats
+    return min((points or {}).get(case_id, rule.points_after(1)), rule.max_points)
+
+
+def make_plan(sweep: Sweep, points: Mapping[str, int] | None = None) -> Plan:
+    """All beds and impacts of a sweep, deduplicated by id, in a stable order. `points`: per case id, the
+    impact points an adaptive sweep's rounds have reached (campaign/adaptive.py); ignored otherwise."""
     start = time.monotonic()
     largest_velocity = largest_velocity_m_s(sweep)
     plan = Plan(sweep=sweep, axes=sweep_axes(sweep))
@@ -202,8 +230,9 @@ def make_plan(sweep: Sweep) -> Plan:
         case_identity = {"sweep_seed": sweep.seed, **run_defining(point)}
         case_id = point_id(case_identity)
         bed_ids: dict[int, str] = {}  # a case's repeats on one bed index share its bed: found once
-        for repeat in range(as_point(point).impact.repeats):
-            bed_index = repeat % sweep.bed.count
+        repeats = as_point(point).impact.repeats
+        for repeat in range(points_of_case(repeats, case_id, points)):
+            bed_index = bed_index_of(repeat, sweep.bed.count, repeats)
             if bed_index not in bed_ids:
                 bed_ids[bed_index] = _add_bed(beds, sweep, bed_index, point)
             bid = bed_ids[bed_index]
@@ -219,3 +248,12 @@ def make_plan(sweep: Sweep) -> Plan:
     plan.beds = list(beds.values())
     plan.planning_s = time.monotonic() - start
     return plan
+
+
+def points_in(plan: Plan) -> dict[str, int]:
+    """Per case id, the impact points a plan holds: what make_plan needs to plan them again (an adaptive
+    sweep's later rounds, for an array task or a snapshot check that has only the sweep file)."""
+    out: dict[str, int] = {}
+    for run in plan.impacts:
+        out[run.case_id] = out.get(run.case_id, 0) + 1
+    return out

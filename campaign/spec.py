@@ -19,7 +19,9 @@ from pydantic import (
     BaseModel,
     BeforeValidator,
     ConfigDict,
+    Discriminator,
     Field,
+    Tag,
     ValidationError,
     field_validator,
     model_validator,
@@ -237,6 +239,51 @@ class Bed(Section):
     )
 
 
+ADAPTIVE_OBSERVABLES = ("e_r", "n_ej", "v_ej", "energy_ratio")
+"""The per-impact numbers an adaptive rule may watch: the paper's (analysis.tables.OBSERVABLES)."""
+
+
+class AdaptiveRule(Section):
+    """Impact points added round by round under a group-sequential rule fixed before the first run: a
+    case stops once the repeated 95% interval (O'Brien-Fleming-type alpha spending) of every watched
+    observable's mean is within `target_relative_half_width` of it, or at `max_points`."""
+
+    max_points: Whole = Field(ge=2, le=100_000, description="the most impact points a case may get")
+    rounds: Whole = Field(ge=1, le=50, description="looks at the data: round k brings a case to "
+                          "ceil(max_points k / rounds) points, each round's new points on new beds")
+    target_relative_half_width: Num = Field(
+        0.1, gt=0, lt=1, description="stop a case when every watched interval's half-width is at most this "
+        "fraction of its mean (dimensionless)")
+    observables: list[Literal[ADAPTIVE_OBSERVABLES]] = Field(  # type: ignore[valid-type]
+        default_factory=lambda: ["n_ej", "e_r"], min_length=1,
+        description="the per-impact numbers whose intervals decide when a case stops: e_r, n_ej, v_ej, energy_ratio")
+    alpha: Num = Field(0.05, gt=0, lt=0.5, description="two-sided error spent over all looks (dimensionless)")
+
+    @model_validator(mode="after")
+    def _rounds_fit(self) -> AdaptiveRule:
+        if self.rounds > self.max_points:
+            raise ValueError(f"rounds ({self.rounds}) must not exceed max_points ({self.max_points}): "
+                             "every round adds at least one point")
+        return self
+
+
+class AdaptiveRepeats(Section):
+    """`repeats: {adaptive: {...}}`: the number of impact points per case is decided by the data."""
+
+    adaptive: AdaptiveRule
+
+
+REPEATS_COUNT, REPEATS_ADAPTIVE = "fixed-count", "adaptive-rule"
+UNION_TAGS = {REPEATS_COUNT, REPEATS_ADAPTIVE}
+"""The tags of `impact.repeats`' two forms: pydantic puts them in an error's location, the messages leave
+them out (the user wrote `impact.repeats`, not a tag)."""
+
+
+def _repeats_kind(value: Any) -> str:
+    """A mapping is an adaptive rule, anything else a count: one form's errors, never both forms'."""
+    return REPEATS_ADAPTIVE if isinstance(value, (dict, AdaptiveRepeats)) else REPEATS_COUNT
+
+
 class Impact(Section):
     """The incident grain: launched above the surface at an angle, tracked until t_end."""
 
@@ -257,7 +304,14 @@ class Impact(Section):
         None, description="incident grain diameter, m; null means the mean diameter"
     )
     t_end_s: axis(Num, gt=0) = Field(0.05, description="simulated time after launch, s")
-    repeats: Whole = Field(ge=1, description="impacts per case, each at a seeded impact point", json_schema_extra=roles(NOT_RUN, RUNG_RESTRICTABLE))
+    repeats: Annotated[
+        Annotated[Annotated[int, Field(ge=1), BeforeValidator(_strict_int)], Tag(REPEATS_COUNT)]
+        | Annotated[AdaptiveRepeats, Tag(REPEATS_ADAPTIVE)],
+        Discriminator(_repeats_kind),
+    ] = Field(
+        description="impacts per case, each at a seeded impact point; or {adaptive: {...}}: points added round "
+        "by round on new beds until each case's interval is precise enough (analysis/sequential.py)",
+        json_schema_extra=roles(NOT_RUN, RUNG_RESTRICTABLE))
     target_window_diameters: axis(Num, ge=0) = Field(
         20.0, description="impact points are uniform within this window around the bed centre, in <d>"
     )
@@ -606,7 +660,7 @@ def _field_names(model: type[BaseModel]) -> list[str]:
 
 def _explain(err: dict[str, Any], root: type[BaseModel]) -> str:
     """One line for one pydantic error: the dotted field, what was wrong, and what is allowed."""
-    loc = [str(p) for p in err["loc"] if not str(p).startswith("function-")]
+    loc = [str(p) for p in err["loc"] if not str(p).startswith("function-") and str(p) not in UNION_TAGS]
     path = ".".join(loc) if loc else "(top level)"
     kind = err["type"]
     msg = err["msg"].removeprefix("Value error, ")
@@ -672,7 +726,23 @@ def matrix_size(sweep: Sweep) -> int:
         for value in getattr(sweep, section).model_dump().values():
             if isinstance(value, list) and len(value) > 1:
                 size *= len(value)
-    return (size + len(sweep.extra_cases)) * sweep.impact.repeats
+    return (size + len(sweep.extra_cases)) * most_points(sweep.impact.repeats)
+
+
+def adaptive_rule(repeats: int | AdaptiveRepeats | dict[str, Any]) -> AdaptiveRule | None:
+    """The adaptive rule of an `impact.repeats` value, typed or as a planned point holds it (a dict);
+    None for a fixed count."""
+    if isinstance(repeats, AdaptiveRepeats):
+        return repeats.adaptive
+    if isinstance(repeats, dict):
+        return AdaptiveRepeats.model_validate(repeats).adaptive
+    return None
+
+
+def most_points(repeats: int | AdaptiveRepeats | dict[str, Any]) -> int:
+    """The most impact points a case can get: its repeats, or an adaptive rule's max_points."""
+    rule = adaptive_rule(repeats)
+    return repeats if rule is None else rule.max_points
 
 
 EXTRA_CASE_FORBIDDEN = {"bed.count": "the number of beds is one for the whole sweep"}

@@ -30,9 +30,10 @@ def check_snapshot(plan: Plan, snapshot: Path) -> None:
     """The tasks read the copy: every run written must be one that run-one finds there, the same id
     (the same settings, bed and impact point)."""
     from ..converge import runnable_plan
+    from ..plan import points_in
     from ..spec import load_sweep
 
-    again = runnable_plan(load_sweep(snapshot))
+    again = runnable_plan(load_sweep(snapshot), points_in(plan))
     beds, impacts = {b.id for b in again.beds}, {r.id for r in again.impacts}
     lost = [b.id for b in plan.beds if b.id not in beds] + [r.id for r in plan.impacts if r.id not in impacts]
     if lost:

@@ -1,0 +1,158 @@
+"""Adaptive impact points: the rounds of a sweep whose `impact.repeats` is `{adaptive: {...}}`.
+
+A fixed count of points both wastes impacts (a case whose interval is narrow after four) and leaves
+verdicts open (one that needs eighty). Here a campaign runs round 1 (ceil(max_points / rounds) points per
+case), reads each case's watched observables, and adds the next round's points only to the cases whose
+repeated interval (analysis/sequential.py) is not yet within the target. The state lives in the
+workspace's `adaptive.json`, one entry per round, so that `campaign status` can say why each case stopped,
+`campaign report` can plan every point already run, and a rerun after an interrupt goes on from the last
+judged round. Points keep their ids when later rounds add others (a point's id is its case and repeat).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+from analysis.files import atomic_write_json
+from analysis.sequential import CONTINUE, STOP_DECIDED, STOP_MAX_POINTS, STOP_PRECISE, SequentialRule, look
+
+from .spec import AdaptiveRule, Sweep, adaptive_rule
+
+STATE = "adaptive.json"
+TABLE = "adaptive"
+"""tables/adaptive.csv: one row per round, case and watched observable."""
+
+
+@dataclass
+class AdaptiveState:
+    """What the rounds so far decided: per case the points planned and, once judged, why it stopped."""
+    rule: dict[str, Any]
+    rounds: list[dict[str, Any]] = field(default_factory=list)
+    """Each judged round: {"round": k, "cases": {case_id: {"n": ..., "decision": ..., "looks": {obs: {...}}}}}."""
+
+    @property
+    def judged(self) -> int:
+        return len(self.rounds)
+
+    def history(self, case_id: str) -> list[int]:
+        """The point counts this case was looked at with, round by round (the spending's fractions)."""
+        return [r["cases"][case_id]["n"] for r in self.rounds if case_id in r["cases"]]
+
+    def stopped(self) -> dict[str, str]:
+        """case id -> why it stopped, for every case a judged round stopped."""
+        out: dict[str, str] = {}
+        for r in self.rounds:
+            out.update({cid: c["decision"] for cid, c in r["cases"].items() if c["decision"] != CONTINUE})
+        return out
+
+
+def rule_of(sweep: Sweep) -> AdaptiveRule | None:
+    return adaptive_rule(sweep.impact.repeats)
+
+
+def sequential(rule: AdaptiveRule) -> SequentialRule:
+    return SequentialRule(rule.max_points, rule.rounds, rule.target_relative_half_width, rule.alpha)
+
+
+def load_state(root: Path, rule: AdaptiveRule) -> AdaptiveState:
+    """The workspace's rounds; a state written under another rule is refused (its looks spent another
+    alpha: continuing would void the error rate the rule promises)."""
+    path = Path(root) / STATE
+    if not path.exists():
+        return AdaptiveState(rule.model_dump())
+    data = json.loads(path.read_text())
+    if data.get("rule") != rule.model_dump():
+        raise ValueError(f"{path}: written under the adaptive rule {data.get('rule')}, the sweep now says "
+                         f"{rule.model_dump()}: a group-sequential rule is fixed before the first run; "
+                         "use a new workspace for a new rule")
+    return AdaptiveState(data["rule"], data.get("rounds", []))
+
+
+def save_state(root: Path, state: AdaptiveState) -> None:
+    atomic_write_json(Path(root) / STATE, {"rule": state.rule, "rounds": state.rounds})
+
+
+def planned_points(state: AdaptiveState, rule: AdaptiveRule) -> dict[str, int]:
+    """Per case the points the next plan holds: a stopped case keeps what it had, a continuing one goes
+    to the next round's count (cases not judged yet get round 1's, the plan's default)."""
+    seq = sequential(rule)
+    stopped = state.stopped()
+    out: dict[str, int] = {}
+    for r in state.rounds:
+        for cid, c in r["cases"].items():
+            out[cid] = c["n"] if cid in stopped else seq.points_after(min(r["round"] + 1, seq.rounds))
+    return out
+
+
+def judge_round(state: AdaptiveState, rule: AdaptiveRule, runs: pd.DataFrame) -> dict[str, Any]:
+    """Look at every case still running: each watched observable's repeated interval; a case stops when
+    every one is precise (or decided away from its null, which a mean has none of), or at max_points.
+    Appends the round to `state` and returns it."""
+    seq = sequential(rule)
+    stopped = state.stopped()
+    round_no = state.judged + 1
+    cases: dict[str, Any] = {}
+    for cid, group in runs.groupby("case_id", sort=False):
+        if cid in stopped:
+            continue
+        n = int(len(group))
+        history = [*state.history(cid), n]
+        if len(set(history)) < len(history):  # no new points since the last look: nothing to spend
+            history = history[:-1]
+        looks = {obs: look(group[obs].to_numpy(dtype=float), seq, history or [n], null=None) for obs in rule.observables}
+        decisions = {lk.decision for lk in looks.values()}
+        if n >= rule.max_points or round_no >= rule.rounds:
+            decision = STOP_MAX_POINTS if n >= rule.max_points else "last round"
+        elif decisions <= {STOP_PRECISE, STOP_DECIDED}:
+            decision = STOP_PRECISE
+        else:
+            decision = CONTINUE
+        cases[str(cid)] = {"n": n, "decision": decision,
+                           "looks": {o: {"n": lk.n, "mean": lk.mean, "low": lk.low, "high": lk.high,
+                                         "critical_z": lk.critical, "decision": lk.decision}
+                                     for o, lk in looks.items()}}
+    entry = {"round": round_no, "cases": cases}
+    state.rounds.append(entry)
+    return entry
+
+
+def finished(state: AdaptiveState, rule: AdaptiveRule) -> bool:
+    """Whether no case goes on: every judged case stopped, or the last round was judged."""
+    if state.judged >= rule.rounds:
+        return True
+    last = state.rounds[-1]["cases"] if state.rounds else None
+    return last is not None and all(c["decision"] != CONTINUE for c in last.values())
+
+
+def state_table(state: AdaptiveState, keys: pd.DataFrame | None = None) -> pd.DataFrame:
+    """tables/adaptive.csv: round, case, observable, n, mean, repeated interval, critical z, the
+    observable's and the case's decision, and the rule (so the table says under what it stopped)."""
+    rows = []
+    for r in state.rounds:
+        for cid, c in r["cases"].items():
+            for obs, lk in c["looks"].items():
+                rows.append({"round": r["round"], "case_id": cid, "observable": obs, **lk,
+                             "observable_decision": lk["decision"], "case_decision": c["decision"],
+                             **{f"rule.{k}": (",".join(v) if isinstance(v, list) else v) for k, v in state.rule.items()}})
+    frame = pd.DataFrame(rows).drop(columns=["decision"], errors="ignore")
+    if keys is not None and not frame.empty:
+        frame = frame.merge(keys, on="case_id", how="left")
+    return frame
+
+
+def status_lines(state: AdaptiveState, rule: AdaptiveRule) -> list[str]:
+    """What `campaign status` says about the rounds: how many, and per round how many cases stopped why."""
+    lines = [f"adaptive: {state.judged} of {rule.rounds} rounds judged (max {rule.max_points} points per case, "
+             f"target half-width {rule.target_relative_half_width:g} of the mean for {', '.join(rule.observables)}, "
+             f"O'Brien-Fleming spending, alpha {rule.alpha:g})"]
+    for r in state.rounds:
+        counts = pd.Series([c["decision"] for c in r["cases"].values()]).value_counts()
+        lines.append(f"  round {r['round']}: " + ", ".join(f"{n} {d}" for d, n in counts.items()))
+    if finished(state, rule) and state.rounds:
+        lines.append("  every case has stopped")
+    return lines
