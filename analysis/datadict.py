@@ -23,7 +23,7 @@ from .observables.ejecta import EJECTA_GRAIN_COLUMNS
 
 COLUMNS = ["column", "unit", "definition", "table"]
 
-SUFFIX_UNITS = (("_m_s", "m/s"), ("_m2", "m2"), ("_m3", "m3"), ("_kg_m3", "kg/m3"), ("_n_m", "N/m"),
+SUFFIX_UNITS = (("_m_s", "m/s"), ("_m2", "m2"), ("_kg_m3", "kg/m3"), ("_m3", "m3"), ("_n_m", "N/m"),
                 ("_pa_s", "Pa s"), ("_m", "m"), ("_s", "s"), ("_j", "J"), ("_n", "N"), ("_pa", "Pa"),
                 ("_deg", "deg"), ("_mb", "MB"), ("_kg", "kg"), ("_diameters", "<d>"), ("_hz", "Hz"))
 """Name suffix -> unit, longest first where one ends another (`_m_s` before `_s`)."""
@@ -84,7 +84,7 @@ def describe(column: str) -> tuple[str, str]:
     if prefix:
         return unit_of_name(column), PREFIXES[prefix]
     if "." in column:
-        return unit_of_name(column), f"the sweep setting {column} (README, Settings)"
+        return unit_of_name(column), f"the sweep setting {column} (docs/guide/sweep_reference.md)"
     return unit_of_name(column), "a case setting that differs between cases" if column else ""
 
 

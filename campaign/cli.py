@@ -40,6 +40,15 @@ def _with_sweep(sub: Any, name: str, help_: str) -> argparse.ArgumentParser:
     return sp
 
 
+def _schema_parser(sub: Any) -> None:
+    """`campaign schema`: the sweep file's schema, needing no sweep file."""
+    sp = sub.add_parser("schema", help="print or write the sweep file's JSON schema (for editors) or its "
+                        "Markdown reference; runs nothing")
+    sp.add_argument("--format", choices=["json", "markdown"], default="json",
+                    help="json: the JSON schema editors complete YAML with (default); markdown: the reference")
+    sp.add_argument("--out", type=Path, default=None, metavar="FILE", help="write to FILE (default: print)")
+
+
 def _parser() -> argparse.ArgumentParser:
     from . import __version__
     from .executors.registry import add_executor_arguments
@@ -76,6 +85,7 @@ def _parser() -> argparse.ArgumentParser:
     report.add_argument("--time", type=_time_after_launch, default=None,
                         help="time after launch drawn in Figures 4-6, s (default: 10 ms after the impact)")
     with_sweep("validate", "check the sweep file and the numerics of every point; runs nothing")
+    _schema_parser(sub)
     conv = with_sweep("converge", "run the sweep's convergence ladder on the same impacts and write the "
                       "speed-against-error tables and figure")
     conv.add_argument("-j", "--jobs", type=int, default=usable_cpus(),
@@ -198,7 +208,21 @@ def _main(argv: list[str] | None) -> int:
         return EXIT_ENVIRONMENT
 
 
+def _schema(args: argparse.Namespace) -> int:
+    from .schema_doc import render
+    from .workspace import atomic_write_text
+
+    text = render(args.format)
+    if args.out is None:
+        sys.stdout.write(text)
+    else:
+        atomic_write_text(args.out, text)
+    return 0
+
+
 def _dispatch(args: argparse.Namespace) -> int:
+    if args.command == "schema":
+        return _schema(args)
     from . import commands
     from .executors.base import preflight
     from .plan import make_plan

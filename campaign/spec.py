@@ -188,7 +188,7 @@ class Bed(Section):
         "hooke spring (the Hertz-equivalent one at this speed), m/s. The drop's grains land at under 1 m/s, "
         "so a spring sized for the largest V_in is stiffer than the drop needs, and the time step of the "
         "drop and the cooling scales as v^(-1/5); the relaxation brings the bed to the impact's spring. "
-        "Measured on the dun2022 beds at 1 m/s (README, 'Base bed spring'): base beds 10-22% cheaper, the "
+        "Measured on the dun2022 beds at 1 m/s (docs/guide/modelling_choices.md, 'Base bed spring'): base beds 10-22% cheaper, the "
         "packing 1-3% denser; not used there. null: the impact's (numerics.characteristic_velocity_m_s)",
         json_schema_extra=roles(RUNG),
     )
@@ -540,7 +540,7 @@ class Sweep(Section):
     """A whole campaign: base settings, their axes, repeats, and explicit extra cases."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$", description="workspace folder name")
-    description: str = ""
+    description: str = Field("", description="free text on what the campaign is for; kept in sweep.json, read by nothing")
     seed: Whole = Field(ge=0, description="base seed; every bed and impact seed derives from it")
     grains: Grains
     material: Material = Material()
