@@ -68,14 +68,25 @@ reproduction: setup
 	$(BIN)/python -m studies.reproduction --monolayer runs/dun2022 --disks runs/dun2022_disks \
 	  --bond-scan runs/bond_scan --out docs/reproduction.md
 
-# the README's splash definitions block, from the observables' registry (analysis/observables/), and
+# the generated docs: the sweep reference and JSON schema (campaign schema, from campaign/spec.py), the
+# README's blocks (scripts/readme_blocks.py: the shipped sweeps' plans, the exit codes), the splash
+# definitions block of docs/guide/splash_definitions.md from the observables' registry
+# (analysis/observables/), the faithful study's headline in docs/guide/speed_against_error.md, and
 # docs/tables.md, the tables' data dictionary, from the columns.csv that `campaign report` writes for the
-# smoke sweep (a few seconds of LIGGGHTS).
+# smoke sweep (a few seconds of LIGGGHTS). tests/test_docs.py fails while any of them is stale.
 DOCS_WS := runs/docs_smoke
+SPLICE := $(BIN)/python scripts/splice_block.py
 docs: setup
 	mkdir -p runs
+	$(BIN)/campaign schema --out docs/guide/sweep.schema.json
+	$(BIN)/campaign schema --format markdown --out docs/guide/sweep_reference.md
+	$(BIN)/python scripts/readme_blocks.py sweeps > runs/readme_sweeps.md
+	$(SPLICE) README.md shipped_sweeps runs/readme_sweeps.md
+	$(BIN)/python scripts/readme_blocks.py exit-codes > runs/readme_exit_codes.md
+	$(SPLICE) README.md exit_codes runs/readme_exit_codes.md
 	$(BIN)/python -m analysis.observables > runs/splash_definitions.md
-	$(BIN)/python scripts/splice_block.py README.md splash_definitions runs/splash_definitions.md
+	$(SPLICE) docs/guide/splash_definitions.md splash_definitions runs/splash_definitions.md
+	$(SPLICE) docs/guide/speed_against_error.md convergence_faithful $(FAITHFUL_SUMMARY)
 	$(BIN)/campaign run sweeps/smoke.yaml -j $(JOBS) --workspace $(DOCS_WS)
 	$(BIN)/campaign report sweeps/smoke.yaml --workspace $(DOCS_WS) --tables-only
 	$(BIN)/python -m analysis.datadict $(DOCS_WS)/tables/columns.csv > docs/tables.md
@@ -89,8 +100,8 @@ converge: setup
 
 # the faithful rung against the defaults, resumed across sessions and machines: the finished impacts of
 # earlier ones are imported from FAITHFUL_RUNS (not run again), and every finished one is written back
-# there, to be committed (campaign/archive.py), with the README's figures and table of the study (the
-# table spliced between README's convergence_faithful markers, scripts/splice_block.py). After a Ctrl-C
+# there, to be committed (campaign/archive.py), with the figures and table of the study (the table spliced
+# between docs/guide/speed_against_error.md's convergence_faithful markers, scripts/splice_block.py). After a Ctrl-C
 # (which ends the study before its tables), `make faithful-tables` builds and copies them.
 FAITHFUL_RUNS := docs/results/convergence_faithful_runs.csv
 FAITHFUL_SUMMARY := docs/results/convergence_faithful_summary.md
@@ -100,7 +111,7 @@ FAITHFUL_STUDY = $(BIN)/campaign converge sweeps/convergence_faithful.yaml --run
 FAITHFUL_COPY = mkdir -p $(dir $(FAITHFUL_RUNS)) docs/figures && \
 	  cp $(FAITHFUL_WS)/tables/convergence_runs.csv $(FAITHFUL_RUNS) && \
 	  cp $(FAITHFUL_WS)/tables/convergence_summary.md $(FAITHFUL_SUMMARY) && \
-	  $(BIN)/python scripts/splice_block.py README.md convergence_faithful $(FAITHFUL_SUMMARY) && \
+	  $(BIN)/python scripts/splice_block.py docs/guide/speed_against_error.md convergence_faithful $(FAITHFUL_SUMMARY) && \
 	  for f in $(FAITHFUL_WS)/figures/convergence*.png; do \
 	    cp "$$f" docs/figures/$$(basename "$$f" | sed 's/^convergence/convergence_faithful_dun2022/'); done
 faithful: setup

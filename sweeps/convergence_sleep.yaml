@@ -1,7 +1,7 @@
 # Grains at rest fall asleep once the splash is over (shortcuts.sleep_after_impact_s): is the splash
 # the same? The same impacts (the dun2022 t_c/10 beds of sweeps/convergence_beds.yaml, the same impact
 # points) with every grain integrated to t_end, and with the grains at rest frozen 5 or 10 ms after the
-# impact (one look; docs/speed_against_error.md also gives the ladder of the earlier, repeated looks):
+# impact (one look; docs/notebook/speed_against_error.md also gives the ladder of the earlier, repeated looks):
 #   campaign converge sweeps/convergence_sleep.yaml --workspace runs/convergence_beds -j 2
 # The workspace is that of convergence_beds.yaml, so its beds and its default impacts are reused.
 extends: convergence_beds.yaml

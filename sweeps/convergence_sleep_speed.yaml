@@ -7,7 +7,7 @@
 # which still rings). Run in a copy of the dun2022 workspace, so its beds and default impacts are reused:
 #   cp -al runs/dun2022 runs/convergence_sleep_speed
 #   campaign converge sweeps/convergence_sleep_speed.yaml --workspace runs/convergence_sleep_speed -j 2
-# Result (2026-12-18, docs/speed_against_error.md "Wet beds' own look"): on the wet bed a look at 5 ms below 3e-3 m/s costs
+# Result (2026-12-18, docs/notebook/speed_against_error.md "Wet beds' own look"): on the wet bed a look at 5 ms below 3e-3 m/s costs
 # 0.71x of the 10 ms look (3.51 against 4.91 CPU s per impact) with every splash number within its
 # interval (e_r and N_ej identical in every pair, V_ej at launch in 27 of 30); dry beds ring, and every earlier or faster
 # look moves their N_ej or V_ej by 1-4%. Taken for wet beds only (shortcuts.wet_sleep_after_impact_s,

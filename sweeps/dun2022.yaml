@@ -47,7 +47,7 @@ bed:
   # Cost cut (bed preparation): the relaxations from a parent bed (to the impact's E, and the wetting) at
   # dt = t_c/5. They start from a bed at rest, so the chaotic drop is not redone at the larger step: the
   # drop stays at t_c/10. Measured on 140 paired impacts on the same drops and impact points (V_in 1..7 m/s,
-  # w 0 and 0.03, 10 points; sweeps/convergence_relax_timestep.yaml, docs/speed_against_error.md "Relaxations at t_c/5"):
+  # w 0 and 0.03, 10 points; sweeps/convergence_relax_timestep.yaml, docs/notebook/speed_against_error.md "Relaxations at t_c/5"):
   # 0.50x the relaxation steps; e_r identical, N_ej +1.4 +- 1.9%, V_ej at launch -0.3 +- 1.1%, P +0.6 +-
   # 1.0%; V_ej of all grains that left -1.7 +- 1.5%, excavated area -2.5 +- 2.1%, wet tension -2.0 +- 1.6%;
   # porosity, coordination, roughness and depth within 0.1%.
@@ -57,7 +57,7 @@ bed:
   # slowest speed an impact puts grains to sleep at (1e-3 m/s). What it cuts is one or a few grains
   # creeping at 1e-4 to 1e-3 m/s as their bridges pull them into a new pocket: 1/3 of the wetting
   # relaxation's steps (79,501 against 26,748 on the 5 seeds at w = 0.03). Measured on 70 paired impacts
-  # on those beds (V_in 1..7 m/s, 10 points; sweeps/convergence_relax_velocity.yaml, docs/speed_against_error.md "Wet beds at
+  # on those beds (V_in 1..7 m/s, 10 points; sweeps/convergence_relax_velocity.yaml, docs/notebook/speed_against_error.md "Wet beds at
   # rest sooner"): e_r identical, N_ej -1.6 +- 3.1%, V_ej at launch +0.6 +- 1.1%, every other reading and
   # the crater and force network within their intervals; porosity, coordination, roughness and depth
   # within 0.1%. The same cut on the dry beds (relax_velocity_m_s: 3e-4) moved their N_ej by +1.7 +- 1.7%
@@ -112,7 +112,7 @@ shortcuts:
   # written first and added back to the later contact snapshots. 97.7% of the ejections of a whole
   # campaign happen within 10 ms of the impact. Measured on 60 paired impacts against every grain
   # integrated to t_end (V_in 1, 5, 7 m/s; w 0 and 0.03; 10 points; sweeps/convergence_sleep.yaml;
-  # docs/speed_against_error.md "Sleeping grains"): 2.9x cheaper per impact; e_r identical, N_ej +0.3 +- 0.9%, every V_ej
+  # docs/notebook/speed_against_error.md "Sleeping grains"): 2.9x cheaper per impact; e_r identical, N_ej +0.3 +- 0.9%, every V_ej
   # reading and the excavated crater area within +-2.3%, the wet force network within +-3%. Not kept:
   # the dry bed still rings at 10 ms, and freezing keeps its transient contact forces, so a dry bed's
   # compression at t_end is +218 +- 122% (20 ms: +93 +- 83%); set null to read dry contact forces.
@@ -121,7 +121,7 @@ shortcuts:
   # A wet bed is quiet sooner: its liquid bridges' viscous force damps what a dry bed's contacts leave
   # ringing. Its grains fall asleep 5 ms after the impact, below 3e-3 m/s (a grain that slow cannot rise
   # 1 <d> on its own: that needs sqrt(2 g <d>) = 0.07 m/s). Measured on 30 wet pairs (w = 0.03, V_in 1, 5,
-  # 7 m/s, 10 points) against every grain integrated (sweeps/convergence_sleep_speed.yaml, docs/speed_against_error.md "Wet
+  # 7 m/s, 10 points) against every grain integrated (sweeps/convergence_sleep_speed.yaml, docs/notebook/speed_against_error.md "Wet
   # beds' own look"): 0.71x the CPU of the 10 ms look (3.51 against 4.91 s per impact); e_r and N_ej
   # identical in every pair, V_ej at launch in 27 of 30 (0.0% on average), V_ej at t_end +0.1 +- 0.1%,
   # excavated area +1.1 +- 1.8%, compression +2.8 +- 3.4%, tension +2.6 +- 2.0% (10 ms: +1.2 +- 0.9%).
@@ -129,4 +129,4 @@ shortcuts:
   wet_sleep_after_impact_s: 0.005
   wet_sleep_speed_m_s: 3.0e-3
   # Later looks (sleep_again_every_s: 0.01) put a dry bed's ringing grains to sleep too: dry impacts 0.81
-  # +- 0.09 of the CPU, wet unchanged, V_ej at t_end +2.1 +- 1.7% (docs/speed_against_error.md "Later looks"); not taken.
+  # +- 0.09 of the CPU, wet unchanged, V_ej at t_end +2.1 +- 1.7% (docs/notebook/speed_against_error.md "Later looks"); not taken.
