@@ -4,7 +4,7 @@ Time t = 0 is the launch. The pre-impact surface z_s(x) is the top of the bed gr
 snapshot (analysis/surface.py, window `surface_window_diameters` <d>); every height below is measured
 from it. The numbers are the observables of analysis/observables/, one family a module, computed from
 one impact context (analysis/observables/context.py) read once per run. Their definitions follow,
-generated from the families' own text (the README's block is the same text, `make docs`):
+generated from the families' own text (docs/guide/splash_definitions.md's block is the same text, `make docs`):
 
 """
 

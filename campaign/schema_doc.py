@@ -4,10 +4,12 @@ Markdown reference (docs/guide/sweep_reference.md), both made from campaign/spec
 The models are the one source: a field's type, default, bounds, choices and description are read from
 pydantic's `model_json_schema`, so the reference cannot say what the validator does not do. The unit of
 a setting is the one its name declares (`_m_s`, `_pa`, `_diameters`: analysis.datadict.unit_of_name).
-Three things are put right for editors here: `extends:` (read by campaign/sweepfile.py before
-validation, so no model field) is added; an axis may be one number as well as a list (the validator
-makes a list of it); and the bounds of an axis's numbers, which pydantic writes as `ge`/`lt` beside a
-before-validator, become the standard `minimum`/`exclusiveMaximum`.
+Four things are put right for editors here: `extends:` (read by campaign/sweepfile.py before
+validation, so no model field) is added; a file that extends another need not repeat what that one
+gives, so what is required (at the top and in each section) is required only without `extends:`; an
+axis may be one number as well as a list (the validator makes a list of it); and the bounds of an
+axis's numbers, which pydantic writes as `ge`/`lt` beside a before-validator, become the standard
+`minimum`/`exclusiveMaximum`.
 """
 
 from __future__ import annotations
@@ -53,12 +55,24 @@ def _for_editors(node: Any) -> Any:
     return out
 
 
+def _required_unless_extends(schema: dict[str, Any]) -> dict[str, Any]:
+    """The top level's and each section's `required`, moved under `if extends is absent`."""
+    defs = schema["$defs"]
+    sections = {name: defs[model.__name__].pop("required") for name, model in SECTION_MODELS.items()
+                if "required" in defs[model.__name__]}
+    required = schema.pop("required", [])
+    schema["if"] = {"required": ["extends"]}
+    schema["else"] = {"required": required,
+                      "properties": {name: {"required": fields} for name, fields in sections.items()}}
+    return schema
+
+
 def json_schema() -> dict[str, Any]:
     """The sweep file's JSON schema (draft 2020-12), as editors read it."""
     schema = _for_editors(Sweep.model_json_schema())
     schema = {"$schema": "https://json-schema.org/draft/2020-12/schema", "$id": SCHEMA_ID, **schema}
     schema["properties"] = {"extends": EXTENDS, **schema["properties"]}
-    return schema
+    return _required_unless_extends(schema)
 
 
 def json_text() -> str:
@@ -97,6 +111,18 @@ def describe_field(prop: dict[str, Any], defs: dict[str, Any]) -> tuple[str, str
         kinds = [_alternative(o) for o in options]
         kind, allowed = " or ".join(k for k, _ in kinds), "; ".join(a for _, a in kinds if a)
     return (f"{kind} or null" if nullable else kind), allowed
+
+
+def undescribed(models: dict[str, type] | None = None) -> list[str]:
+    """The fields (section.field) without a description: the reference would leave a user guessing. A
+    section is described by its model's docstring."""
+    models = models or {"": Sweep, **SECTION_MODELS, "convergence": Convergence, "convergence.rungs[]": Rung}
+    return [f"{prefix}.{name}".lstrip(".") for prefix, model in models.items()
+            for name, field in model.model_fields.items()
+            if not (field.description or getattr(field.annotation, "__doc__", None) in SECTION_DOCS)]
+
+
+SECTION_DOCS = {model.__doc__ for model in SECTION_MODELS.values() if model.__doc__}
 
 
 def _default(field: FieldInfo | None) -> str:

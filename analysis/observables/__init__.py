@@ -6,7 +6,7 @@
     crater.py    the crater and the excavated area
     network.py   the force network at t_end: compression, tension, tension chains
 
-The summary table, the convergence study, the figures, the report, the README's definitions, the
+The summary table, the convergence study, the figures, the report, the guide's definitions (docs/guide/splash_definitions.md), the
 docstring of analysis/splash.py and the tables' data dictionary read their observables from here
 (`names("summary")`, `get("e_r").header()`, ...). A new observable is one line in its family's
 `observables` and its value in that family's `compute` (docs/design.md, "How to extend").
@@ -60,7 +60,7 @@ def measure(ctx: ImpactContext) -> dict[str, Any]:
 
 
 def definitions_markdown() -> str:
-    """The README's splash definitions block (and analysis/splash.py's docstring): each family's paragraph
+    """The splash definitions block of docs/guide/splash_definitions.md (and analysis/splash.py's docstring): each family's paragraph
     with the analysis settings' defaults filled in, then every column with its unit and definition."""
     defaults = definitions()
     lines = [textwrap.fill(f"- **{family.title}**: {family.paragraph(defaults)}", width=105, subsequent_indent="  ",

@@ -1,4 +1,4 @@
-"""`python -m analysis.observables`: the README's splash definitions block, as `make docs` splices it."""
+"""`python -m analysis.observables`: the splash definitions block of docs/guide/splash_definitions.md, as `make docs` splices it."""
 
 from . import definitions_markdown
 

@@ -2,7 +2,7 @@
 
 An observable is one per-impact number, a column of tables/runs (its `name`, which users' scripts read,
 never changes). It declares its SI unit, a short label, its definition, and the places it is shown, so
-that the summary table, the convergence study, the figures, the report, the README and the data
+that the summary table, the convergence study, the figures, the report, the guide's definitions and the data
 dictionary all read one declaration instead of keeping lists of their own (issue 27).
 
 A family (in the manner of MDAnalysis's `AnalysisBase`) is a group of observables measured together
@@ -53,7 +53,7 @@ class Observable:
     label: str
     """Short symbol for headers and panel titles: "N_ej", "V_ej launch"."""
     definition: str
-    """One sentence: what is measured, for the data dictionary and the README's table."""
+    """One sentence: what is measured, for the data dictionary and the guide's table."""
     shown: frozenset[str] = frozenset()
     """Places from SHOWN."""
     display_unit: str | None = None
@@ -84,7 +84,7 @@ def observable(name: str, unit: str, label: str, definition: str, *shown: str, *
 class Family:
     """A group of observables computed together, and the paragraph that defines them.
 
-    Subclasses set `title`, `text` (the definition paragraph of the README and of analysis/splash.py's
+    Subclasses set `title`, `text` (the definition paragraph of docs/guide/splash_definitions.md and of analysis/splash.py's
     docstring; `{name}` fields are filled with the analysis settings' defaults) and `observables`, and
     implement `compute`."""
 

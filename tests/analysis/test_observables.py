@@ -24,10 +24,11 @@ sys.path.insert(0, str(ROOT / "scripts"))
 from splice_block import splice  # noqa: E402
 
 
-def test_readme_definitions_block_is_the_generated_one():
-    """`make docs` splices it; an observable added without running it fails here."""
-    readme = (ROOT / "README.md").read_text()
-    assert splice(readme, "splash_definitions", splash.definitions_markdown()) == readme
+def test_guide_definitions_block_is_the_generated_one():
+    """`make docs` splices it into docs/guide/splash_definitions.md; an observable added without running it
+    fails here."""
+    guide = (ROOT / "docs" / "guide" / "splash_definitions.md").read_text()
+    assert splice(guide, "splash_definitions", splash.definitions_markdown()) == guide
 
 
 def test_splash_docstring_carries_every_family_and_column():
