@@ -62,13 +62,13 @@ sweep: setup
 validate: setup
 	$(BIN)/python -m studies.capillary_validation --out docs/capillary_validation.md
 
-# docs/reproduction.md (docs/figures/reproduction/, the README's scorecard_counts block) from the finished,
+# docs/reproduction.md (docs/figures/reproduction/, docs/guide/reproduction.md's scorecard_counts block) from the finished,
 # reported workspaces runs/dun2022, runs/dun2022_disks and runs/bond_scan; reads tables only, never runs LIGGGHTS; a missing one gives a line.
 reproduction: setup
 	mkdir -p runs
 	$(BIN)/python -m studies.reproduction --monolayer runs/dun2022 --disks runs/dun2022_disks \
 	  --bond-scan runs/bond_scan --out docs/reproduction.md --counts-out runs/scorecard_counts.md
-	$(BIN)/python scripts/splice_block.py README.md scorecard_counts runs/scorecard_counts.md
+	$(BIN)/python scripts/splice_block.py docs/guide/reproduction.md scorecard_counts runs/scorecard_counts.md
 
 # the generated docs: the sweep reference and JSON schema (campaign schema, from campaign/spec.py), the
 # README's blocks (scripts/readme_blocks.py: the shipped sweeps' plans, the exit codes), the splash

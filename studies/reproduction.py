@@ -771,7 +771,7 @@ def markdown(workspaces: dict[str, Workspace], copies: list[FigureCopy], doc_dir
 def write_report(paths: dict[str, Path], out: Path, generated: str | None = None,
                  counts_out: Path | None = None) -> Path:
     """Load the workspaces, copy their figures next to `out` and write the markdown (and, given
-    `counts_out`, the README's verdict counts block); returns `out`."""
+    `counts_out`, the verdict counts block of docs/guide/reproduction.md); returns `out`."""
     out = Path(out)
     workspaces = {r.key: load_workspace(r, paths.get(r.key, r.default)) for r in REGIMES}
     copies = copy_figures(workspaces, out.parent / FIGURE_SUBDIR)
@@ -789,7 +789,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--bond-scan", type=Path, default=BOND_SCAN.default, help="the bond_scan workspace")
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT, help="the markdown file to write")
     ap.add_argument("--counts-out", type=Path, default=None,
-                    help="also write the verdict counts per regime (the README's generated scorecard block)")
+                    help="also write the verdict counts per regime (the generated scorecard block of docs/guide/reproduction.md)")
     args = ap.parse_args(argv)
     out = write_report({MONOLAYER.key: args.monolayer, DISKS.key: args.disks, BOND_SCAN.key: args.bond_scan},
                        args.out, counts_out=args.counts_out)

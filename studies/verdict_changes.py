@@ -101,8 +101,8 @@ def changes_section(claims: dict[str, pd.DataFrame | None], md_table, two_way: p
 
 
 def counts_block(claims: dict[str, pd.DataFrame | None]) -> str:
-    """The README's scorecard counts: a generated block (`make reproduction` splices it), one line per
-    regime, from the same claims tables as the page."""
+    """The scorecard counts of docs/guide/reproduction.md: a generated block (`make reproduction` splices
+    it), one line per regime, from the same claims tables as the page."""
     order = (REPRODUCED, CONTRADICTED, NOT_SHOWN, NOT_TESTABLE)
     lines = []
     for regime, table in claims.items():
