@@ -21,6 +21,7 @@ from pydantic.fields import FieldInfo
 
 from analysis.datadict import unit_of_name
 
+from .roles import NOT_BASE_BED, NOT_BED, NOT_RUN, RUNG, RUNG_RESTRICTABLE, WET_ONLY
 from .spec import SECTION_MODELS, Convergence, Rung, Sweep
 
 SCHEMA_ID = "https://campaign.invalid/sweep.schema.json"
@@ -90,22 +91,23 @@ def _alternative(node: dict[str, Any]) -> tuple[str, str]:
         return "choice", ", ".join(f"`{v}`" for v in node.get("enum", [node.get("const")]))
     kind = node.get("type", "object")
     if kind == "array":
-        return "list", ""
+        return "list", (f"at least {node['minItems']} items" if node.get("minItems") else "")
+    if kind == "object":
+        return "mapping", ""
     if kind == "string" and "pattern" in node:
         return "string", f"pattern `{node['pattern']}`"
     return kind, _bounds(node)
 
 
-def describe_field(prop: dict[str, Any], defs: dict[str, Any]) -> tuple[str, str]:
+def describe_field(prop: dict[str, Any]) -> tuple[str, str]:
     """(type, allowed) of one field: an axis reads 'axis of numbers', a null alternative 'or null'."""
-    options = prop.get("anyOf", [prop])
-    nullable = any(o.get("type") == "null" for o in options)
-    options = [defs[o["$ref"].rsplit("/", 1)[1]] if "$ref" in o else o for o in options if o.get("type") != "null"]
+    options = [o for o in prop.get("anyOf", [prop]) if o.get("type") != "null"]
+    nullable = len(options) < len(prop.get("anyOf", [prop]))
     if len(options) == 1 and "anyOf" in options[0]:  # an axis that may be null
         options = options[0]["anyOf"]
     if len(options) == 2 and _is_axis(options[1]):
         kind, allowed = f"axis of {options[0]['type']}s", _bounds(options[0])
-    elif len(options) == 1 and options[0].get("type") == "object" and "title" in options[0]:
+    elif len(options) == 1 and "$ref" in options[0]:
         kind, allowed = "section", ""
     else:
         kinds = [_alternative(o) for o in options]
@@ -136,18 +138,31 @@ def _default(field: FieldInfo | None) -> str:
     return f"`{json.dumps(value)}`"
 
 
+ROLE_NOTES = {WET_ONLY: "read on wet beds only (dry runs' ids leave it out)",
+              NOT_BED: "impacts that differ only in it share their beds",
+              NOT_BASE_BED: "unused by a base bed", NOT_RUN: "changes no simulation",
+              RUNG: "a convergence rung may set it", RUNG_RESTRICTABLE: "a convergence rung may restrict it"}
+"""What a field's own roles (campaign/roles.py) mean to a user, as the reference says them."""
+
+
+def _described(prop: dict[str, Any]) -> str:
+    """A field's description, followed by what its own roles mean."""
+    notes = [ROLE_NOTES[r] for r in prop.get("roles", ()) if r in ROLE_NOTES]
+    text = prop.get("description", "")
+    return f"{text} ({'; '.join(notes)})" if notes else text
+
+
 def _cell(text: str) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
 
 
-def field_rows(fields: dict[str, FieldInfo | None], props: dict[str, Any], defs: dict[str, Any],
-               prefix: str) -> list[str]:
+def field_rows(fields: dict[str, FieldInfo | None], props: dict[str, Any], prefix: str) -> list[str]:
     """One Markdown table, a row per field: its type, default, allowed values, unit and description."""
     lines = ["| setting | type | default | allowed | unit | description |", "|---|---|---|---|---|---|"]
     for name, prop in props.items():
-        kind, allowed = describe_field(prop, defs)
+        kind, allowed = describe_field(prop)
         unit = unit_of_name(name) if kind.startswith(("axis", "number")) else ""
-        cells = [f"`{prefix}{name}`", kind, _default(fields.get(name)), allowed, unit, prop.get("description", "")]
+        cells = [f"`{prefix}{name}`", kind, _default(fields.get(name)), allowed, unit, _described(prop)]
         lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
     return lines
 
@@ -173,11 +188,11 @@ def markdown() -> str:
     defs = schema["$defs"]
     top = {k: v for k, v in schema["properties"].items() if k not in SECTION_MODELS}
     out = [HEADER, "## The file", "", _doc(Sweep), "",
-           *field_rows({"extends": None, **Sweep.model_fields}, top, defs, ""), ""]
+           *field_rows({"extends": None, **Sweep.model_fields}, top, ""), ""]
     blocks = [*SECTION_MODELS.items(), ("convergence", Convergence), ("convergence.rungs[]", Rung)]
     for name, model in blocks:
         out += [f"## `{name}`", "", _doc(model), "",
-                *field_rows(model.model_fields, defs[model.__name__]["properties"], defs, f"{name}."), ""]
+                *field_rows(model.model_fields, defs[model.__name__]["properties"], f"{name}."), ""]
     return "\n".join(out).rstrip("\n") + "\n"
 
 

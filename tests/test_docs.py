@@ -98,3 +98,36 @@ def test_the_readme_example_sweep_validates_and_plans():
 
 def test_the_readme_names_no_dates():
     assert not re.search(r"\b20\d\d-\d\d-\d\d\b", README.read_text())
+
+
+def _blocks(page: Path, language: str) -> list[str]:
+    return re.findall(rf"^```{language}\n(.*?)^```", page.read_text(), re.S | re.M)
+
+
+def test_the_tutorials_sweep_is_the_shipped_one():
+    """The tutorial shows sweeps/incident_angle.yaml as it is (test_shipped_sweeps runs its plan)."""
+    shown = _blocks(GUIDE / "tutorial.md", "yaml")[0]
+    assert shown == (ROOT / "sweeps" / "incident_angle.yaml").read_text()
+
+
+def test_the_tutorials_figure_code_runs_on_a_summary_table(tmp_path, monkeypatch):
+    """Its plot code on a constructed summary (one row per case, the angle a column) writes the figure;
+    on a summary without the angle column it fails, as a reader's would."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import pandas as pd
+
+    code = next(b for b in _blocks(GUIDE / "tutorial.md", "python") if "savefig" in b)
+    (tmp_path / "runs" / "incident_angle" / "tables").mkdir(parents=True)
+    cases = [(v, w, a) for v in (2.0, 6.0) for w in (0.0, 0.03) for a in (8.0, 11.5, 15.0)]
+    summary = pd.DataFrame(cases, columns=["incident_velocity", "moisture", "impact.incident_angle_deg"])
+    summary["n_ej_mean"] = range(len(summary))
+    summary.to_csv(tmp_path / "runs" / "incident_angle" / "tables" / "summary.csv", index=False)
+    monkeypatch.chdir(tmp_path)
+    exec(compile(code, "tutorial.md", "exec"), {})
+    assert (tmp_path / "runs" / "incident_angle" / "n_ej_against_angle.png").stat().st_size > 0
+    summary.drop(columns="impact.incident_angle_deg").to_csv(
+        tmp_path / "runs" / "incident_angle" / "tables" / "summary.csv", index=False)
+    with pytest.raises(KeyError, match="incident_angle_deg"):
+        exec(compile(code, "tutorial.md", "exec"), {})

@@ -70,10 +70,13 @@ def test_an_axis_is_one_number_or_a_list_with_standard_bounds():
 
 def test_describe_field_reads_axes_choices_and_null():
     axis = {"anyOf": [{"type": "number", "minimum": 0}, {"type": "array", "items": {"type": "number"}}]}
-    assert schema_doc.describe_field(axis, {}) == ("axis of numbers", ">= 0")
-    assert schema_doc.describe_field({"anyOf": [axis, {"type": "null"}]}, {}) == ("axis of numbers or null", ">= 0")
-    assert schema_doc.describe_field({"enum": ["a", "b"], "type": "string"}, {}) == ("choice", "`a`, `b`")
-    assert schema_doc.describe_field({"type": "integer", "minimum": 1}, {}) == ("integer", ">= 1")
+    assert schema_doc.describe_field(axis) == ("axis of numbers", ">= 0")
+    assert schema_doc.describe_field({"anyOf": [axis, {"type": "null"}]}) == ("axis of numbers or null", ">= 0")
+    assert schema_doc.describe_field({"enum": ["a", "b"], "type": "string"}) == ("choice", "`a`, `b`")
+    assert schema_doc.describe_field({"type": "integer", "minimum": 1}) == ("integer", ">= 1")
+    assert schema_doc.describe_field({"anyOf": [{"$ref": "#/$defs/Rung"}, {"type": "null"}]}) == ("section or null", "")
+    assert schema_doc.describe_field({"type": "array", "minItems": 2}) == ("list", "at least 2 items")
+    assert schema_doc.describe_field({"type": "object"}) == ("mapping", "")
 
 
 def test_the_reference_has_a_row_per_setting_with_its_unit_and_default():
