@@ -96,8 +96,23 @@ def test_the_readme_example_sweep_validates_and_plans():
     assert plan.impacts and plan.beds
 
 
-def test_the_readme_names_no_dates():
-    assert not re.search(r"\b20\d\d-\d\d-\d\d\b", README.read_text())
+DATE = re.compile(r"\b\d{4}-\d\d-\d\d\b")
+
+
+def dates_in(text: str) -> list[str]:
+    """The dates a page says, link targets left out (a link may name a dated notebook file)."""
+    return DATE.findall(re.sub(r"\]\([^)]*\)", "]()", text))
+
+
+@pytest.mark.parametrize("page", [README, *sorted(GUIDE.glob("*.md"))], ids=lambda p: p.name)
+def test_the_readme_and_the_guide_name_no_dates(page):
+    """Dated measurements belong in docs/notebook/; a guide says how things are."""
+    assert dates_in(page.read_text()) == []
+
+
+def test_dates_in_skips_link_targets():
+    assert dates_in("see [the study](../notebook/2026-12-16-x.md)") == []
+    assert dates_in("measured on 2026-12-16 ([log](a.md))") == ["2026-12-16"]
 
 
 def _blocks(page: Path, language: str) -> list[str]:
