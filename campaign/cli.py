@@ -56,8 +56,11 @@ def _parser() -> argparse.ArgumentParser:
     add_executor_arguments(run, "campaign report")
     one = with_sweep("run-one", "run one bed or impact of the plan (what a scheduler's array task calls)")
     which = one.add_mutually_exclusive_group(required=True)
-    which.add_argument("--bed", metavar="ID", help="bed id (`campaign status` lists them)")
-    which.add_argument("--impact", metavar="ID", help="impact run id (`campaign plan` lists them)")
+    which.add_argument("--bed", metavar="ID", nargs="+", help="bed id (`campaign status` lists them); several "
+                       "are run one after the other")
+    which.add_argument("--impact", metavar="ID", nargs="+", help="impact run id (`campaign plan` lists them); "
+                       "several (a batched array task's) are run one after the other, a failed one recorded "
+                       "and the next one run")
     plan = with_sweep("plan", "print the impacts the sweep means, one row each; runs nothing")
     plan.add_argument("--format", choices=["csv", "table"], default="table")
     find = with_sweep("find", "print the folders (and state) of the impacts whose settings match; runs nothing")

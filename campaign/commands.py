@@ -278,10 +278,10 @@ def cmd_converge(plan: Plan, root: Path, args: argparse.Namespace) -> int:
 
 def cmd_run_one(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     from .converge import runnable_plan
-    from .executors.run_one import run_one
+    from .executors.run_one import run_several
 
     require_templates()
-    return run_one(runnable_plan(plan.sweep), Workspace(root), bed_id=args.bed, impact_id=args.impact)
+    return run_several(runnable_plan(plan.sweep), Workspace(root), bed_ids=args.bed, impact_ids=args.impact)
 
 
 def _dry_run(plan: Plan, ws: Workspace) -> int:
@@ -327,9 +327,15 @@ def shown_state(status: dict) -> str:
     return state
 
 
+LOST = "lost"
+"""Shown for a run whose status says running while SLURM says its task has ended or knows it no more
+(killed without SIGTERM: out of memory, a node failure): it runs again."""
+
+
 def status_frame(plan: Plan, ws: Workspace) -> pd.DataFrame:
-    """One row per run of the plan: kind, id, state, failure reason and error, attempts, wall time."""
-    rows = []
+    """One row per run of the plan: kind, id, state, failure reason and error, attempts, wall time, and
+    for a run that says running in a SLURM task, what SLURM says of that task (`slurm`)."""
+    rows, running = [], {}
     for run in [*plan.beds, *plan.impacts]:
         st = ws.status(run.folder(ws))
         broken = damage(ws, run) if st.get("state") == DONE else None
@@ -337,9 +343,27 @@ def status_frame(plan: Plan, ws: Workspace) -> pd.DataFrame:
         rows.append({"kind": run.kind, "id": run.id, "state": state,
                      "reason": st.get("reason", "") if state == FAILED else ("damaged" if broken else ""),
                      "attempt": st.get("attempt", 0), "wall_time_s": st.get("wall_time_s"),
-                     "error": broken or st.get("error", ""),
+                     "error": broken or st.get("error", ""), "slurm": "",
                      "template_hash": (read_json(run.folder(ws) / STATEPOINT) or {}).get("template_hash")})
+        if state == "running" and st.get("slurm_job"):
+            running[len(rows) - 1] = (run, st["slurm_job"])
+    _ask_slurm(rows, running, ws)
     return pd.DataFrame(rows)
+
+
+def _ask_slurm(rows: list[dict], running: dict[int, tuple], ws: Workspace) -> None:
+    """SLURM's word on the tasks of the rows that say running (executors/slurm_state.py): alive, it is
+    shown with them; ended or not known, the row is lost, unless its folder has ended meanwhile."""
+    from .executors.slurm_state import slurm_states
+
+    said = slurm_states([job for _, job in running.values()]) if running else None
+    if not said:
+        return
+    for index, (run, job) in running.items():
+        task = said[job]
+        rows[index]["slurm"] = task.shown()
+        if not task.alive and ws.status(run.folder(ws)).get("state") == "running":
+            rows[index].update(state=LOST, error=task.shown())
 
 
 def cmd_status(plan: Plan, root: Path, args: argparse.Namespace) -> int:
@@ -358,6 +382,7 @@ def cmd_status(plan: Plan, root: Path, args: argparse.Namespace) -> int:
         print(f"\nfailed: {reason or 'unrecorded reason'} ({len(group)})")
         for _, r in group.iterrows():
             print(f"  {r.kind} {r.id}: {r.error}")
+    _say_slurm(frame)
     if (frame.state == STALE).any():
         print(f"\n{int((frame.state == STALE).sum())} run(s) say running but the process that ran them is gone "
               "(the campaign was killed): they are not done and the next `campaign run` runs them again")
@@ -375,6 +400,23 @@ def cmd_status(plan: Plan, root: Path, args: argparse.Namespace) -> int:
         print("\nwall time per run (s): " + ", ".join(
             f"{k} mean {g.wall_time_s.mean():.1f}" for k, g in done.groupby("kind")))
     return EXIT_OK if failed.empty else EXIT_RUN_FAILED
+
+
+def _say_slurm(frame: pd.DataFrame) -> None:
+    """The runs SLURM was asked about: those whose task runs, then those it says are dead."""
+    alive = frame[(frame.state == "running") & (frame.slurm != "")]
+    if len(alive):
+        print(f"\nrunning in SLURM tasks ({len(alive)}):")
+        for _, r in alive.head(20).iterrows():
+            print(f"  {r.kind} {r.id}: {r.slurm}")
+        if len(alive) > 20:
+            print(f"  ... and {len(alive) - 20} more")
+    lost = frame[frame.state == LOST]
+    if len(lost):
+        print(f"\nlost ({len(lost)}): the folder says running, but the SLURM task is gone (killed without SIGTERM: "
+              "out of memory, a node failure)")
+        for _, r in lost.iterrows():
+            print(f"  {r.kind} {r.id}: {r.slurm}")
 
 
 def reanalyse(plan: Plan, ws: Workspace, only_changed: bool = False) -> list[str]:

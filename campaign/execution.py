@@ -40,6 +40,7 @@ from .bedgen import loose_packing, write_data_file
 from .binary import liggghts_path, version_banner
 from .checksums import file_record, fingerprint
 from .derive import derive_numerics, sleep_settings
+from .jobtag import slurm_task
 from .process import run_liggghts
 from .provenance import gathered
 from .render import bed_context, impact_context, render, template_hash
@@ -215,10 +216,12 @@ def launch(ws: Workspace, run_dir: Path, deck: str, attempt: int) -> tuple[Any, 
     time is its own work.
     """
     prepared = time.monotonic() - ws.reset_at.pop(run_dir, time.monotonic())
-    ws.set_status(run_dir, state=RUNNING, attempt=attempt, started=now(), pid=os.getpid(), host=platform.node())
+    task = slurm_task()  # a SLURM array task's ids: `campaign status` asks SLURM whether it still runs
+    ws.set_status(run_dir, state=RUNNING, attempt=attempt, started=now(), pid=os.getpid(), host=platform.node(),
+                  **task)
     result = run_liggghts(run_dir, deck)
     cost = run_cost(run_dir / LOG)
-    return result, {"attempt": attempt, "finished": now(), "host": platform.node(), "boot_id": boot_id(),
+    return result, {"attempt": attempt, "finished": now(), "host": platform.node(), "boot_id": boot_id(), **task,
                     "wall_time_s": result.wall_time_s,
                     "tool_time_s": prepared, "_after_liggghts": time.monotonic(),
                     "cpu_time_s": result.cpu_time_s, "peak_memory_mb": result.peak_memory_mb,

@@ -28,7 +28,7 @@ from ..errors import EnvironmentProblem, UsageError, WorkspaceBusy
 from ..integrity import is_done
 from ..plan import Plan
 from ..workspace import DONE, FAILED, Workspace, atomic_write_json
-from .arrays import ArrayFiles
+from .arrays import ArrayFiles, runs_per_task_problem
 from .base import CampaignOutcome
 from .display import hms
 from .locks import workspace_lock
@@ -57,6 +57,8 @@ class BatchExecutor:
     tables_command: str = "report"
     """The campaign command that builds the tables once the jobs are done: `report` after `run`,
     `converge --no-run` after `converge` (printed as the next step)."""
+    runs_per_task: int = 1
+    """Impacts one task of the impacts array runs one after the other (--runs-per-task)."""
     python: str = sys.executable
     out: TextIO | None = None
     err: TextIO | None = None
@@ -87,6 +89,8 @@ class BatchExecutor:
     def _write(self, plan: Plan, ws: Workspace, err: TextIO) -> ArrayFiles:
         """The scripts, written under the workspace's lock held alone; every problem refused first."""
         problems = self.scheduler.problems(ws.root)
+        if (why := runs_per_task_problem(self.runs_per_task)) is not None:
+            problems.append(why)
         if not self.python:
             problems.append("the Python interpreter's path is unknown (sys.executable is empty)")
         if problems:
@@ -98,7 +102,8 @@ class BatchExecutor:
                                     "of an earlier submission) is using this workspace")
             atomic_write_json(ws.root / "sweep.json", plan.sweep.model_dump())
             return write_scripts(plan, ws, snapshot_text(Path(self.sweep_file)), self.scheduler, self.python,
-                                 query=self.submit, tables_command=self.tables_command)
+                                 query=self.submit, tables_command=self.tables_command,
+                                 runs_per_task=self.runs_per_task)
 
 
 def outcome_of(plan: Plan, ws: Workspace) -> CampaignOutcome:
@@ -160,7 +165,9 @@ def describe(scheduler: Scheduler, plan: Plan, files: ArrayFiles, sweep_file: Pa
           f"{files.folder}/", file=out)
     for job in files.jobs:
         waits = f", after {' and '.join(job.after)} (afterany)" if job.after else ""
-        print(f"  {job.name + '.sh':12} {len(job.ids):5d} task(s): {job.title}{waits}; ids in {job.name}.ids", file=out)
+        batched = f" ({len(job.ids)} runs, up to {job.per_task} a task)" if job.per_task > 1 else ""
+        print(f"  {job.name + '.sh':12} {job.tasks:5d} task(s){batched}: {job.title}{waits}; ids in {job.name}.ids",
+              file=out)
     print(f"logs:     {files.logs}/<array>_<jobid>_<task>.out", file=out)
     print(f"progress: campaign status {shlex.quote(str(sweep_file))} --workspace {shlex.quote(str(root))}", file=out)
     print(f"then:     {report}   (builds the tables from the finished runs, as after a local run)", file=out)

@@ -36,6 +36,10 @@ def add_executor_arguments(sp: argparse.ArgumentParser, tables: str) -> None:
                     "builds the tables")
     sp.add_argument("--submit", action="store_true",
                     help=f"with --executor {' or '.join(SCHEDULERS)}: submit the arrays (SLURM needs sbatch)")
+    sp.add_argument("--runs-per-task", metavar="N", type=int, default=None,
+                    help="with a scheduler: each task of the impacts array runs N impacts one after the other "
+                    "(default 1); a failed one is recorded and the next one runs; beds and a study's faithful "
+                    "impacts keep one run a task")
     for name, cls in SCHEDULERS.items():
         add_flags(sp, name, cls.Settings)
     sp.add_argument("--wait", action="store_true",
@@ -44,7 +48,8 @@ def add_executor_arguments(sp: argparse.ArgumentParser, tables: str) -> None:
 
 def _refuse_misplaced(args: argparse.Namespace) -> None:
     """A scheduler's flags need that scheduler; --submit and --wait need one."""
-    common = [f for f, on in (("--submit", args.submit), ("--wait", args.wait)) if on]
+    common = [f for f, on in (("--submit", args.submit), ("--wait", args.wait),
+                              ("--runs-per-task", args.runs_per_task is not None)) if on]
     for name, cls in SCHEDULERS.items():
         given = given_flags(args, name, cls.Settings) if name != args.executor else []
         if given and args.executor == LOCAL:
@@ -71,4 +76,5 @@ def executor_for(args: argparse.Namespace, sweep_file: Path, tables_command: str
     cls = SCHEDULERS[args.executor]
     scheduler = cls(settings_from(args, cls.name, cls.Settings), jobs=args.jobs)
     return BatchExecutor(scheduler, sweep_file=sweep_file, submit=args.submit, wait=args.wait,
-                         tables_command=tables_command)
+                         tables_command=tables_command,
+                         runs_per_task=1 if args.runs_per_task is None else args.runs_per_task)

@@ -3,6 +3,10 @@
 It runs exactly that run as the local executor would (campaign/runs.py), under the workspace's shared
 lock and the run's own; a run already done is left alone, one whose bed is not done is refused, and a
 SIGTERM (a time limit, a cancel, a preemption) marks the run failed as terminated, never done.
+
+A batched array task (--runs-per-task) gives several ids: they run one after the other (run_several);
+each one's failure is recorded in its own folder and the next one runs, except after a SIGTERM, which
+ends the task (the runs not started stay pending, and the next `campaign run` runs them).
 """
 
 from __future__ import annotations
@@ -71,6 +75,31 @@ def run_one(plan: Plan, ws: Workspace, bed_id: str | None = None, impact_id: str
         return EXIT_OK
     print(f"campaign: {run.kind} {run.id} failed{wall}: {status.get('error')}", file=err)
     return EXIT_RUN_FAILED
+
+
+def run_several(plan: Plan, ws: Workspace, bed_ids: list[str] | None = None, impact_ids: list[str] | None = None,
+                out: TextIO | None = None, err: TextIO | None = None) -> int:
+    """run_one for each id in turn; the worst exit code (0 every run done, 1 some failed or was refused,
+    3 some could not start here). Every id is looked up first: an unknown one runs nothing (exit 2)."""
+    out, err = out or sys.stdout, err or sys.stderr
+    if (bed_ids is None) == (impact_ids is None):
+        raise ValueError("give exactly one of bed_ids and impact_ids")
+    runs = [_find(plan, i, None) for i in bed_ids] if bed_ids is not None else [_find(plan, None, i) for i in impact_ids]
+    codes: dict[str, int] = {}
+    for k, run in enumerate(runs):
+        one = {"bed_id": run.id} if run.kind == "bed" else {"impact_id": run.id}
+        before = ws.status(run.folder(ws)).get("finished")
+        codes[run.id] = run_one(plan, ws, **one, out=out, err=err)
+        after = ws.status(run.folder(ws))
+        if after.get("reason") == "terminated" and after.get("finished") != before and k + 1 < len(runs):
+            print(f"campaign: the task was terminated; {len(runs) - k - 1} run(s) not started (pending: the next "
+                  "`campaign run` runs them)", file=err)
+            break
+    if len(runs) > 1:
+        bad = {i: c for i, c in codes.items() if c != EXIT_OK}
+        print(f"this task: {len(codes) - len(bad)} of {len(runs)} runs done"
+              + "".join(f"; {i} exit {c}" for i, c in bad.items()), file=out)
+    return max(codes.values()) if len(codes) == len(runs) else max(EXIT_RUN_FAILED, *codes.values())
 
 
 def _find(plan: Plan, bed_id: str | None, impact_id: str | None) -> Run:

@@ -38,10 +38,12 @@ def _templates(scheduler: str) -> jinja2.Environment:
 
 
 def write_scripts(plan: Plan, ws: Workspace, sweep_text: str, scheduler: Scheduler,
-                  python: str = sys.executable, query: bool = False, tables_command: str = "report") -> ArrayFiles:
+                  python: str = sys.executable, query: bool = False, tables_command: str = "report",
+                  runs_per_task: int = 1) -> ArrayFiles:
     """Write <workspace>/<scheduler>/ for the unfinished runs of `plan`; `ws.root` must be absolute.
     `query`: the scheduler may ask its cluster for its limits (when the arrays are submitted from here);
-    `tables_command` is the campaign command submit.sh names for the tables (shell-quoted words).
+    `tables_command` is the campaign command submit.sh names for the tables (shell-quoted words);
+    `runs_per_task`: impacts one task of the impacts array runs one after the other.
 
     Scripts and ids files of arrays that are not needed this time are removed, so submit.sh and the
     folder only ever describe the current set.
@@ -49,7 +51,8 @@ def write_scripts(plan: Plan, ws: Workspace, sweep_text: str, scheduler: Schedul
     root = ws.root
     if not root.is_absolute():
         raise ValueError(f"{root}: the workspace must be an absolute path in job scripts")
-    files = ArrayFiles(root / scheduler.name, split_arrays(plan_arrays(plan, ws), scheduler.max_tasks(query)))
+    files = ArrayFiles(root / scheduler.name, split_arrays(plan_arrays(plan, ws, runs_per_task),
+                                                                  scheduler.max_tasks(query)))
     files.logs.mkdir(parents=True, exist_ok=True)  # SLURM does not create the --output folder
     atomic_write_text(files.sweep, sweep_text)
     for stale in [*files.folder.glob("*.sh"), *files.folder.glob("*.ids")]:
@@ -64,7 +67,7 @@ def write_scripts(plan: Plan, ws: Workspace, sweep_text: str, scheduler: Schedul
         _executable(files.script(job.name), env.get_template("array.sh.j2").render(
             **common, job=job, ids_path=files.ids(job.name), **scheduler.array_context(files, job)))
     _executable(files.submit, env.get_template("submit.sh.j2").render(
-        **common, jobs=[{"name": j.name, "script": files.script(j.name), "tasks": len(j.ids), "after": j.after,
+        **common, jobs=[{"name": j.name, "script": files.script(j.name), "tasks": j.tasks, "after": j.after,
                          "dependency": scheduler.dependency(j.after)} for j in files.jobs]))
     return files
 

@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 
 from .scheduler import Scheduler
 from .settings import setting
+from .slurm_time import time_problem
 
 if TYPE_CHECKING:
     from .arrays import ArrayFiles, ArrayJob
@@ -28,13 +29,14 @@ MAX_ARRAY_SIZE = 1001
 
 _PARTITION = re.compile(r"[A-Za-z0-9_.-]+(,[A-Za-z0-9_.-]+)*")
 _ACCOUNT = re.compile(r"[A-Za-z0-9][A-Za-z0-9_.-]*")
-_TIME = re.compile(r"(\d{1,2}-)?\d{1,3}:[0-5]\d:[0-5]\d")
 """The option patterns, used with fullmatch only: with `match`, a `$` also matches before a trailing
 newline, and "short\\n" would end a #SBATCH line and start another."""
 _EXTRA = re.compile(r"--[a-z][a-z0-9-]*(=[A-Za-z0-9_.,:=/@+%-]+)?")
 """An extra #SBATCH option: `--name` or `--name=value`, value without spaces, quotes or shell syntax."""
 _OWN_OPTIONS = ("job-name", "array", "ntasks", "cpus-per-task", "output", "partition", "time", "account")
 """The #SBATCH options the scripts write themselves (or --slurm-* set): an extra one may not repeat them."""
+TIMES = ("time", "time_beds", "time_impacts", "time_faithful")
+"""The time-limit settings: the default of every array, then one per group of arrays (arrays.GROUPS)."""
 _CONTROL = re.compile(r"[\x00-\x1f\x7f]")
 _UNSAFE_IN_SCRIPT_PATH = re.compile(r"[%\\\x00-\x1f\x7f]")
 """Characters a path may not hold in a #SBATCH line: % starts a SLURM filename pattern, sbatch reads
@@ -47,8 +49,18 @@ class SlurmSettings:
 
     partition: str | None = setting("partition of every array task", "P")
     """A partition name, or several separated by commas (SLURM tries them in turn)."""
-    time: str | None = setting("time limit of one array task", "HH:MM:SS")
-    """HH:MM:SS (or D-HH:MM:SS); None: the partition's default."""
+    time: str | None = setting("time limit of one array task of every array that has none of its own below",
+                               "HH:MM:SS")
+    """SLURM's syntax (slurm_time.FORMS); None: the partition's default."""
+    time_beds: str | None = setting("time limit of one task of the bed arrays (default: --slurm-time)", "HH:MM:SS")
+    """Beds take minutes each; None: `time`."""
+    time_impacts: str | None = setting("time limit of one task of the impacts array, which runs --runs-per-task "
+                                       "impacts (default: --slurm-time)", "HH:MM:SS")
+    """Impacts take seconds each; the limit covers every run of a batched task. None: `time`."""
+    time_faithful: str | None = setting("time limit of one task of the impacts_faithful array (a convergence "
+                                        "study's faithful rung, one impact per task; default: --slurm-time)",
+                                        "HH:MM:SS")
+    """A faithful impact takes half an hour or more; None: `time`."""
     account: str | None = setting("account charged for the tasks", "A")
     """None: the user's default account."""
     cpus: int = setting("CPUs per array task (default 1: LIGGGHTS runs as one serial process)", "N", int, 1)
@@ -71,9 +83,8 @@ class SlurmSettings:
         if self.partition is not None and not _PARTITION.fullmatch(self.partition):
             out.append(f"--slurm-partition {self.partition!r}: a partition name is letters, digits, "
                        "'_', '.', '-' (several separated by commas)")
-        if self.time is not None and not (_TIME.fullmatch(self.time) and any(c not in "0:-" for c in self.time)):
-            out.append(f"--slurm-time {self.time!r}: give the time limit of one task as HH:MM:SS "
-                       "(or D-HH:MM:SS), above zero")
+        out += [line for name in TIMES if (line := time_problem(f"--slurm-{name.replace('_', '-')}",
+                                                                 getattr(self, name))) is not None]
         if self.account is not None and not _ACCOUNT.fullmatch(self.account):
             out.append(f"--slurm-account {self.account!r}: an account name is letters, digits, '_', '.', '-'")
         if isinstance(self.cpus, bool) or not isinstance(self.cpus, int) or not 1 <= self.cpus <= 1024:
@@ -83,6 +94,10 @@ class SlurmSettings:
         if self.max_array_size is not None and not 1 <= self.max_array_size <= 4_000_001:
             out.append(f"--slurm-max-array-size {self.max_array_size!r}: the cluster's MaxArraySize, 1 to 4000001")
         return out + self._extra_problems() + self._setup_problems()
+
+    def time_for(self, group: str) -> str | None:
+        """The time limit of one task of an array of this group (arrays.GROUPS): its own, else `time`."""
+        return getattr(self, f"time_{group}", None) or self.time
 
     def _extra_problems(self) -> list[str]:
         out = []
