@@ -163,10 +163,11 @@ def describe(scheduler: Scheduler, plan: Plan, files: ArrayFiles, sweep_file: Pa
     todo = sum(len(j.ids) for j in files.jobs)
     print(f"{scheduler.name}: {len(files.jobs)} job arrays for {todo} unfinished runs (of {total}) in "
           f"{files.folder}/", file=out)
+    width = max(12, *(len(j.name) + 3 for j in files.jobs))
     for job in files.jobs:
         waits = f", after {' and '.join(job.after)} (afterany)" if job.after else ""
         batched = f" ({len(job.ids)} runs, up to {job.per_task} a task)" if job.per_task > 1 else ""
-        print(f"  {job.name + '.sh':12} {job.tasks:5d} task(s){batched}: {job.title}{waits}; ids in {job.name}.ids",
+        print(f"  {job.name + '.sh':{width}} {job.tasks:5d} task(s){batched}: {job.title}{waits}; ids in {job.name}.ids",
               file=out)
     print(f"logs:     {files.logs}/<array>_<jobid>_<task>.out", file=out)
     print(f"progress: campaign status {shlex.quote(str(sweep_file))} --workspace {shlex.quote(str(root))}", file=out)

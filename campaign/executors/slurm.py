@@ -15,7 +15,7 @@ import shutil
 import subprocess
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, ClassVar
 
 from .scheduler import Scheduler
 from .settings import setting
@@ -45,7 +45,11 @@ backslash as an escape even inside quotes, control characters end the line."""
 
 @dataclass(frozen=True)
 class SlurmSettings:
-    """What the user may set for every array task (the --slurm-* flags); checked before a script is written."""
+    """What the user may set for every array task (the --slurm-* flags, or a --slurm-profile file);
+    checked before a script is written."""
+
+    profile_aliases: ClassVar[dict[str, tuple[str, str]]] = {"qos": ("extra", "--qos={}")}
+    """Profile keys that stand for one --slurm-extra option (executors/profile.py)."""
 
     partition: str | None = setting("partition of every array task", "P")
     """A partition name, or several separated by commas (SLURM tries them in turn)."""

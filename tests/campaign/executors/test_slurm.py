@@ -319,7 +319,9 @@ def test_a_convergence_study_runs_as_slurm_arrays_and_tables_as_a_local_one(tmp_
     out = capsys.readouterr().out
     assert f"campaign converge --no-run {ladder} --workspace {ws}" in out  # the next step, not `report`
     merged = make_study(load_sweep(ladder)).merged_plan()
-    assert len(merged.impacts) == 6 and sorted(ids(ws, "impacts")) == sorted(r.id for r in merged.impacts)
+    faithful = ids(ws, "impacts_faithful")  # the faithful rung's, in their own array (their own --time)
+    assert len(merged.impacts) == 6 and len(faithful) == 3
+    assert sorted(ids(ws, "impacts") + faithful) == sorted(r.id for r in merged.impacts)
     assert "campaign converge --no-run" in (ws / "slurm" / "submit.sh").read_text()
     submit = (ws / "slurm" / "submit.sh").read_text()
     for name in re.findall(r"^(\w+)=\$\(sbatch", submit, re.M):  # what SLURM does, array after array
@@ -389,7 +391,8 @@ def test_the_flags_come_from_the_settings_dataclass_with_the_documented_names():
     from campaign.executors.settings import settings_from
 
     run = _parser().parse_args(["run", str(SMOKE), "--executor", "slurm"])
-    flags = ["--slurm-partition", "--slurm-time", "--slurm-account", "--slurm-cpus", "--slurm-throttle",
+    flags = ["--slurm-partition", "--slurm-time", "--slurm-time-beds", "--slurm-time-impacts",
+             "--slurm-time-faithful", "--slurm-account", "--slurm-cpus", "--slurm-throttle",
              "--slurm-max-array-size", "--slurm-extra", "--slurm-setup"]
     assert [f"--slurm-{f.name.replace('_', '-')}" for f in fields(SlurmSettings)] == flags
     assert all(getattr(run, flag[2:].replace("-", "_")) is None for flag in flags)
