@@ -194,7 +194,8 @@ def test_slurm_options_need_the_slurm_executor(tmp_path, capsys):
 
 def test_options_are_validated_in_the_library():
     assert SlurmSettings(partition="short,long", time="1-12:00:00", account="geo_1", cpus=2).problems() == []
-    assert len(SlurmSettings(partition="", time="12:00", account="-x", cpus=True).problems()) == 4
+    assert len(SlurmSettings(partition="", time="12h", account="-x", cpus=True).problems()) == 4
+    assert SlurmSettings(time="12:00").problems() == []  # MM:SS, as sbatch takes it
     assert len(SlurmSettings(partition="short\n", time="01:00:00\n", account="geo\n").problems()) == 3
 
 
