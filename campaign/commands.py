@@ -353,7 +353,8 @@ def status_frame(plan: Plan, ws: Workspace) -> pd.DataFrame:
 
 def _ask_slurm(rows: list[dict], running: dict[int, tuple], ws: Workspace) -> None:
     """SLURM's word on the tasks of the rows that say running (executors/slurm_state.py): alive, it is
-    shown with them; ended or not known, the row is lost, unless its folder has ended meanwhile."""
+    shown with them; ended or not known, the row is lost, unless its folder has ended (or another task
+    took the run up) meanwhile."""
     from .executors.slurm_state import slurm_states
 
     said = slurm_states([job for _, job in running.values()]) if running else None
@@ -362,7 +363,8 @@ def _ask_slurm(rows: list[dict], running: dict[int, tuple], ws: Workspace) -> No
     for index, (run, job) in running.items():
         task = said[job]
         rows[index]["slurm"] = task.shown()
-        if not task.alive and ws.status(run.folder(ws)).get("state") == "running":
+        now = ws.status(run.folder(ws))
+        if not task.alive and now.get("state") == "running" and now.get("slurm_job") == job:
             rows[index].update(state=LOST, error=task.shown())
 
 

@@ -146,6 +146,27 @@ def test_one_refused_run_of_a_batch_does_not_stop_the_others(tmp_path, plan, cap
     assert "this task: 1 of 3 runs done" in out
 
 
+@pytest.mark.liggghts
+def test_a_batch_records_a_failed_impacts_liggghts_error_and_runs_the_next(tmp_path, plan, monkeypatch, capsys):
+    """The binary, behind a wrapper that fails (with a LIGGGHTS-style ERROR line) in one run's folder."""
+    ws = Workspace(tmp_path / "ws")
+    dry = next(b for b in plan.beds if b.parent is None)
+    failing, passing = [r for r in plan.impacts if r.bed.id == dry.id][:2]
+    wrapper = tmp_path / "liggghts"
+    wrapper.write_text("#!/bin/bash\n"
+                       f'if [ "$(basename "$PWD")" = {failing.id} ]; then echo "ERROR: refused by the test wrapper"; exit 1; fi\n'
+                       'exec liggghts "$@"\n')
+    wrapper.chmod(wrapper.stat().st_mode | stat.S_IEXEC)
+    monkeypatch.setenv("CAMPAIGN_LIGGGHTS", str(wrapper))
+    assert run_several(plan, ws, bed_ids=[dry.id]) == 0
+    assert run_several(plan, ws, impact_ids=[failing.id, passing.id]) == 1
+    failed = ws.status(failing.folder(ws))
+    assert failed["state"] == "failed" and "refused by the test wrapper" in failed["error"]
+    assert ws.status(passing.folder(ws))["state"] == "done"
+    assert "this task: 1 of 2 runs done" in capsys.readouterr().out
+    assert [j.ids for j in plan_arrays(plan, ws, runs_per_task=4) if j.name == "impacts"][0][0] == failing.id
+
+
 def test_a_batch_stops_after_a_sigterm(tmp_path, plan, monkeypatch, capsys):
     ws = Workspace(tmp_path / "ws")
     ran = []
