@@ -115,6 +115,17 @@ def test_a_rerun_batches_only_what_is_not_done(tmp_path, plan, monkeypatch):
     assert jobs["impacts"].tasks == 2 and jobs["beds_dry"].per_task == 1
 
 
+def test_an_array_over_the_cluster_limit_is_split_by_tasks_not_runs():
+    from campaign.executors.arrays import ArrayJob, split_arrays
+
+    batched = ArrayJob("impacts", "impact", "impacts", list("abcde"), ["beds_dry"], "impacts", per_task=2)
+    assert [(j.name, j.ids, j.tasks) for j in split_arrays([batched], max_tasks=3)] == \
+        [("impacts", list("abcde"), 3)]  # 5 runs, 3 tasks: fits
+    parts = split_arrays([batched], max_tasks=2)
+    assert [(j.name, j.ids, j.tasks, j.per_task, j.after) for j in parts] == [
+        ("impacts_part1", list("abcd"), 2, 2, ["beds_dry"]), ("impacts_part2", ["e"], 1, 2, ["beds_dry"])]
+
+
 def test_a_batched_task_runs_its_lines_of_the_ids_file(tmp_path, plan):
     """Task 1 of 3 a task holds line 4 only; the stub stands for Python and prints what run-one got."""
     stub = tmp_path / "python"
