@@ -37,9 +37,10 @@ from typing import Any
 SWEEP = "sweep.json"
 HISTORY = "history.csv"
 HISTORY_COLUMNS = ("started_utc", "wall_s", "tool_s", "impacts_done", "impacts_failed", "beds_failed", "jobs",
-                   "host", "ended")
+                   "host", "ended", "beds_settled", "beds_from_store")
 """history.csv: one row per local `campaign run`; ended is finished or interrupted (an interrupted run
-records only its wall time, -j and host)."""
+records only its wall time, -j and host); beds_settled the beds LIGGGHTS made, beds_from_store those
+taken from the bed store instead (campaign/bedstore.py)."""
 STATEPOINT = "statepoint.json"
 STATUS = "status.json"
 SPLASH = "splash.json"

@@ -40,6 +40,14 @@ def _with_sweep(sub: Any, name: str, help_: str) -> argparse.ArgumentParser:
     return sp
 
 
+def _bed_store_flag(sp: argparse.ArgumentParser) -> None:
+    """--bed-store: where finished beds are shared across workspaces (campaign/bedstore.py)."""
+    sp.add_argument("--bed-store", metavar="DIR", default=None,
+                    help="folder of finished beds shared across workspaces: a bed of the same id is taken from "
+                    "it instead of settled, a bed settled here is published into it; 'none' disables it "
+                    "(default: $CAMPAIGN_BED_STORE, else $XDG_CACHE_HOME/campaign/beds or ~/.cache/campaign/beds)")
+
+
 def _parser() -> argparse.ArgumentParser:
     from . import __version__
     from .executors.registry import add_executor_arguments
@@ -54,10 +62,12 @@ def _parser() -> argparse.ArgumentParser:
                      help="LIGGGHTS processes at a time (default: the CPUs this process may use)")
     run.add_argument("--dry-run", action="store_true", help="validate and render what can be rendered; run nothing")
     add_executor_arguments(run, "campaign report")
+    _bed_store_flag(run)
     one = with_sweep("run-one", "run one bed or impact of the plan (what a scheduler's array task calls)")
     which = one.add_mutually_exclusive_group(required=True)
     which.add_argument("--bed", metavar="ID", help="bed id (`campaign status` lists them)")
     which.add_argument("--impact", metavar="ID", help="impact run id (`campaign plan` lists them)")
+    _bed_store_flag(one)
     plan = with_sweep("plan", "print the impacts the sweep means, one row each; runs nothing")
     plan.add_argument("--format", choices=["csv", "table"], default="table")
     find = with_sweep("find", "print the folders (and state) of the impacts whose settings match; runs nothing")
@@ -90,6 +100,7 @@ def _parser() -> argparse.ArgumentParser:
                       "another machine): used for the runs of the same id this workspace has not finished, "
                       "which are then not run; repeatable")
     add_executor_arguments(conv, "campaign converge --no-run")
+    _bed_store_flag(conv)
     conv.add_argument("--reference", metavar="RUNG", default=None,
                       help="compare with this rung where the sweep compares with the faithful one (when the "
                       "faithful rung could not be afforded, the stiffest rung that ran); rungs with their own "

@@ -25,6 +25,7 @@ from analysis.files import HISTORY, HISTORY_COLUMNS, SPLASH, STATEPOINT, SWEEP
 from analysis.tables import write_frame, write_tables
 from analysis.transport import write_splash_functions
 
+from .bedstore import FROM_STORE
 from .binary import liggghts_path
 from .checksums import file_record
 from .errors import EXIT_OK, EXIT_RUN_FAILED, BinaryMissing, UsageError, WorkspaceBusy
@@ -111,8 +112,16 @@ def executor_for(args: argparse.Namespace, tables_command: str = "report") -> Ex
     return registered(args, args.sweep, tables_command)
 
 
+def _store_workspace(root: Path, args: argparse.Namespace) -> Workspace:
+    """The workspace with the bed store the command line (or CAMPAIGN_BED_STORE) names: a command that
+    runs beds takes them from it and publishes them into it (campaign/bedstore.py)."""
+    from .bedstore import resolve_store
+
+    return Workspace(root, bed_store=resolve_store(getattr(args, "bed_store", None)))
+
+
 def cmd_run(plan: Plan, root: Path, args: argparse.Namespace) -> int:
-    ws = Workspace(root)
+    ws = _store_workspace(root, args)
     executor = executor_for(args)
     require_templates()
     if args.dry_run:
@@ -150,7 +159,8 @@ def _run_here(plan: Plan, ws: Workspace, executor: Executor, args: argparse.Name
         _append_history(ws, {"started_utc": started_utc, "wall_s": round(wall, 2), "tool_s": round(own, 2),
                              "impacts_done": outcome.impacts_done, "impacts_failed": len(outcome.impacts_failed),
                              "beds_failed": len(outcome.beds_failed), "jobs": getattr(args, "jobs", None),
-                             "host": platform.node(), "ended": "finished"})
+                             "host": platform.node(), "ended": "finished", "beds_settled": outcome.beds_settled,
+                             "beds_from_store": outcome.beds_from_store})
     print(summary_text(tables["summary"]))
     print(f"\ncampaign wall time {wall:.1f} s; the tool's own work (planning, rendering, checks, parsing, "
           f"tables) {own:.1f} s = {100 * own / max(wall, 1e-9):.1f}% of it")
@@ -248,7 +258,7 @@ def cmd_converge(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     imported = read_imports(args.imports or [], merged)
     if args.imports:
         _say_imported(imported, {r.id for r in merged.impacts}, args.imports)
-    ws = Workspace(root)
+    ws = _store_workspace(root, args)
     outcome = CampaignOutcome()
     if not args.no_run:
         require_templates()
@@ -281,7 +291,7 @@ def cmd_run_one(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     from .executors.run_one import run_one
 
     require_templates()
-    return run_one(runnable_plan(plan.sweep), Workspace(root), bed_id=args.bed, impact_id=args.impact)
+    return run_one(runnable_plan(plan.sweep), _store_workspace(root, args), bed_id=args.bed, impact_id=args.impact)
 
 
 def _dry_run(plan: Plan, ws: Workspace) -> int:
@@ -337,7 +347,7 @@ def status_frame(plan: Plan, ws: Workspace) -> pd.DataFrame:
         rows.append({"kind": run.kind, "id": run.id, "state": state,
                      "reason": st.get("reason", "") if state == FAILED else ("damaged" if broken else ""),
                      "attempt": st.get("attempt", 0), "wall_time_s": st.get("wall_time_s"),
-                     "error": broken or st.get("error", ""),
+                     "error": broken or st.get("error", ""), "from_store": FROM_STORE in st,
                      "template_hash": (read_json(run.folder(ws) / STATEPOINT) or {}).get("template_hash")})
     return pd.DataFrame(rows)
 
@@ -371,10 +381,20 @@ def cmd_status(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     if len(stale):
         print(f"\n{len(stale)} finished run(s) were made with other templates than the current ones "
               f"({current}); their decks are in their folders")
-    if not done.empty and done.wall_time_s.notna().any():
+    print(stored_beds_text(done))
+    ran = done[~done.from_store]  # a bed taken from the store ran elsewhere: its wall time is not this one's
+    if not ran.empty and ran.wall_time_s.notna().any():
         print("\nwall time per run (s): " + ", ".join(
-            f"{k} mean {g.wall_time_s.mean():.1f}" for k, g in done.groupby("kind")))
+            f"{k} mean {g.wall_time_s.mean():.1f}" for k, g in ran.groupby("kind")))
     return EXIT_OK if failed.empty else EXIT_RUN_FAILED
+
+
+def stored_beds_text(done: pd.DataFrame) -> str:
+    """Which finished beds came from the bed store (taken, not settled here), by id."""
+    beds = done[done.kind == "bed"]
+    taken = beds[beds.from_store]
+    head = f"\nbeds from the bed store: {len(taken)} of {len(beds)} finished (settled here: {len(beds) - len(taken)})"
+    return head + "".join(f"\n  bed {i}: from the store" for i in taken.id)
 
 
 def reanalyse(plan: Plan, ws: Workspace, only_changed: bool = False) -> list[str]:

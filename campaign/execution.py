@@ -60,6 +60,21 @@ def execute(ws: Workspace, run: Run) -> dict[str, Any]:
 
 
 def execute_bed(ws: Workspace, bed: BedRun) -> dict[str, Any]:
+    """The bed from the workspace's bed store if it holds it whole, else settled here and published
+    there (campaign/bedstore.py), under the store's lock of this bed id."""
+    store = ws.bed_store
+    if store is None:
+        return settle_bed(ws, bed)
+    with store.claim(bed.id):
+        if (taken := store.take(ws, bed)) is not None:
+            return taken
+        status = settle_bed(ws, bed)
+        if status.get("state") == DONE:
+            store.publish(bed, bed.folder(ws))
+        return status
+
+
+def settle_bed(ws: Workspace, bed: BedRun) -> dict[str, Any]:
     """Settle the bed (or relax it from its parent) and record its packing."""
     run_dir = bed.folder(ws)
     attempt = ws.reset(run_dir) + 1

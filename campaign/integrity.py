@@ -88,7 +88,12 @@ def statepoint_problem(run: Run, statepoint: dict[str, Any] | None) -> str | Non
 def damage(ws: Workspace, run: Run, status: dict[str, Any] | None = None) -> str | None:
     """Why a run whose status says done cannot be trusted any more, or None; `status` when the caller
     has read it already."""
-    run_dir = run.folder(ws)
+    return folder_damage(run, run.folder(ws), status)
+
+
+def folder_damage(run: Run, run_dir: Path, status: dict[str, Any] | None = None) -> str | None:
+    """`damage` of a copy of the run in any folder (a bed store's entry, campaign/bedstore.py): its
+    statepoint the plan's run, every output recorded in its status.json as it was made."""
     status = read_status(run_dir) if status is None else status
     if status.get("damaged"):
         return str(status["damaged"])

@@ -75,6 +75,12 @@ def reset_stop() -> None:
     _STOPPING.clear()
 
 
+def stopping() -> bool:
+    """Whether the campaign is being stopped (kill_running): a run that waits for something (a bed
+    another campaign is settling, campaign/bedstore.py) gives up instead of starting."""
+    return _STOPPING.is_set()
+
+
 def kill_running() -> int:
     """Kill every LIGGGHTS process this campaign started that still runs (on Ctrl-C), and start no
     new one; how many were killed."""

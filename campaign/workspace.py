@@ -15,7 +15,7 @@ import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from analysis.files import (
     BEDS,
@@ -34,13 +34,18 @@ from analysis.files import (
 
 from .errors import WorkspaceBusy, WorkspaceUnusable
 
+if TYPE_CHECKING:
+    from .bedstore import BedStore
+
 __all__ = ["DONE", "FAILED", "RUNNING", "Workspace", "atomic_write_json", "atomic_write_text", "read_json",
            "reset_run_dir"]
 
 
 class Workspace:
-    def __init__(self, root: Path):
+    def __init__(self, root: Path, bed_store: BedStore | None = None):
         self.root = Path(root)
+        self.bed_store = bed_store
+        """Where finished beds are shared with other workspaces (campaign/bedstore.py); None: no store."""
         self.reset_at: dict[Path, float] = {}
         """When each run directory was last reset (time.monotonic), for the tool's own time per run."""
 

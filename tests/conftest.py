@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import shutil
 import subprocess
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -13,6 +14,21 @@ from campaign.spec import read_yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 SWEEPS = ROOT / "sweeps"
+
+_SESSION_STORE = tempfile.mkdtemp(prefix="campaign-bed-store-")
+os.environ["CAMPAIGN_BED_STORE"] = _SESSION_STORE
+"""The tests never write into the user's real bed store (~/.cache/campaign/beds): the session's
+fixtures (the smoke campaign) and every subprocess use a store of their own, under the temp folder; each
+test then gets an empty one (`_own_bed_store`), so no test takes a bed another one settled."""
+
+
+@pytest.fixture(autouse=True)
+def _own_bed_store(tmp_path_factory, monkeypatch):
+    monkeypatch.setenv("CAMPAIGN_BED_STORE", str(tmp_path_factory.mktemp("bed_store")))
+
+
+def pytest_unconfigure(config):
+    shutil.rmtree(_SESSION_STORE, ignore_errors=True)
 
 
 def slurm_state() -> str:

@@ -56,17 +56,25 @@ class CampaignOutcome:
     tool_time_s: float = 0.0
     """Wall seconds the tool spent preparing, checking and analysing the runs it ran (not LIGGGHTS)."""
     finished: bool = True
+    beds_settled: int = 0
+    """Beds LIGGGHTS made in this run."""
+    beds_from_store: int = 0
+    """Beds taken from the bed store instead of settled (campaign/bedstore.py)."""
 
     @property
     def ok(self) -> bool:
         return not self.beds_failed and not self.impacts_failed
 
-    def book(self, run, ok: bool) -> None:
-        """Count one run that ended: done, or failed into the list of its kind."""
-        if ok:
-            self.impacts_done += role(run).counted
-        else:
+    def book(self, run, ok: bool, from_store: bool = False) -> None:
+        """Count one run that ended: done (a bed settled or taken from the store), or failed into the
+        list of its kind."""
+        if not ok:
             getattr(self, role(run).failed).append(run.id)
+        elif role(run).counted:
+            self.impacts_done += 1
+        else:
+            self.beds_from_store += from_store
+            self.beds_settled += not from_store
 
 
 class Executor(Protocol):

@@ -58,6 +58,9 @@ class BatchExecutor:
     """The campaign command that builds the tables once the jobs are done: `report` after `run`,
     `converge --no-run` after `converge` (printed as the next step)."""
     python: str = sys.executable
+    bed_store: str | None = None
+    """--bed-store as given on the command line, passed on to every task (None: each task reads
+    CAMPAIGN_BED_STORE, which the schedulers pass on, else the default)."""
     out: TextIO | None = None
     err: TextIO | None = None
     poll_s: float | None = None
@@ -98,7 +101,8 @@ class BatchExecutor:
                                     "of an earlier submission) is using this workspace")
             atomic_write_json(ws.root / "sweep.json", plan.sweep.model_dump())
             return write_scripts(plan, ws, snapshot_text(Path(self.sweep_file)), self.scheduler, self.python,
-                                 query=self.submit, tables_command=self.tables_command)
+                                 query=self.submit, tables_command=self.tables_command,
+                                 bed_store=self.bed_store)
 
 
 def outcome_of(plan: Plan, ws: Workspace) -> CampaignOutcome:

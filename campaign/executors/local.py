@@ -13,6 +13,7 @@ from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, ClassVar, TextIO
 
+from ..bedstore import FROM_STORE
 from ..errors import WorkspaceUnusable
 from ..execution import execute, fail_preparation, fail_unrun
 from ..process import kill_running, reset_stop
@@ -132,7 +133,7 @@ class LocalExecutor:
         outcome.tool_time_s += status.get("tool_time_s") or 0.0
         progress.ended(run, ok, status.get("wall_time_s"))
         dependants = schedule.waiting.pop(run.id, [])
-        outcome.book(run, ok)
+        outcome.book(run, ok, from_store=FROM_STORE in status)
         if ok:
             schedule.ready.extend(dependants)
             return

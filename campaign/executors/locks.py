@@ -14,7 +14,7 @@ from ..workspace import Workspace
 
 
 @contextmanager
-def _flock(path: Path, exclusive: bool, err: TextIO) -> Iterator[bool]:
+def file_lock(path: Path, exclusive: bool, err: TextIO) -> Iterator[bool]:
     """Hold a lock on `path` (shared or exclusive); yield False if another process holds it.
 
     Some cluster filesystems (Lustre mounted without `flock`) refuse flock altogether: then the run goes
@@ -37,9 +37,9 @@ def _flock(path: Path, exclusive: bool, err: TextIO) -> Iterator[bool]:
 
 def workspace_lock(ws: Workspace, exclusive: bool, err: TextIO):
     """The same .lock as Workspace.lock(): array tasks share it, a local `campaign run` excludes them."""
-    return _flock(ws.root / ".lock", exclusive, err)
+    return file_lock(ws.root / ".lock", exclusive, err)
 
 
 def run_lock(ws: Workspace, run_id: str, err: TextIO):
     """One process per run: a run submitted twice is not run twice at once."""
-    return _flock(ws.root / ".locks" / f"{run_id}.lock", True, err)
+    return file_lock(ws.root / ".locks" / f"{run_id}.lock", True, err)

@@ -71,4 +71,4 @@ def executor_for(args: argparse.Namespace, sweep_file: Path, tables_command: str
     cls = SCHEDULERS[args.executor]
     scheduler = cls(settings_from(args, cls.name, cls.Settings), jobs=args.jobs)
     return BatchExecutor(scheduler, sweep_file=sweep_file, submit=args.submit, wait=args.wait,
-                         tables_command=tables_command)
+                         tables_command=tables_command, bed_store=getattr(args, "bed_store", None))

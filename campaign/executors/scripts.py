@@ -38,10 +38,12 @@ def _templates(scheduler: str) -> jinja2.Environment:
 
 
 def write_scripts(plan: Plan, ws: Workspace, sweep_text: str, scheduler: Scheduler,
-                  python: str = sys.executable, query: bool = False, tables_command: str = "report") -> ArrayFiles:
+                  python: str = sys.executable, query: bool = False, tables_command: str = "report",
+                  bed_store: str | None = None) -> ArrayFiles:
     """Write <workspace>/<scheduler>/ for the unfinished runs of `plan`; `ws.root` must be absolute.
     `query`: the scheduler may ask its cluster for its limits (when the arrays are submitted from here);
-    `tables_command` is the campaign command submit.sh names for the tables (shell-quoted words).
+    `tables_command` is the campaign command submit.sh names for the tables (shell-quoted words);
+    `bed_store` the --bed-store every task gets (None: none given, each task resolves its own).
 
     Scripts and ids files of arrays that are not needed this time are removed, so submit.sh and the
     folder only ever describe the current set.
@@ -58,7 +60,7 @@ def write_scripts(plan: Plan, ws: Workspace, sweep_text: str, scheduler: Schedul
         return files
     env = _templates(scheduler.name)
     common = {"sweep_name": plan.sweep.name, "python": python, "sweep": files.sweep, "workspace": root,
-              "tables_command": tables_command, "logs": files.logs, **scheduler.context()}
+              "tables_command": tables_command, "logs": files.logs, "bed_store": bed_store, **scheduler.context()}
     for job in files.jobs:
         atomic_write_text(files.ids(job.name), "".join(f"{i}\n" for i in job.ids))
         _executable(files.script(job.name), env.get_template("array.sh.j2").render(
