@@ -1,7 +1,7 @@
 """The local executor: LIGGGHTS processes on this machine, `jobs` at a time, from a thread pool.
 
-A run starts as soon as what it needs is done (an impact its bed, a wet bed its dry bed), so both
-cores stay busy; beds go first, since impacts wait on them. At most `jobs` runs are handed to the pool
+A run starts as soon as what it needs is done (an impact its bed, a wet bed its dry bed), the one with
+the longest chain of work below it first (executors/ordering.py), so no core idles while work remains. At most `jobs` runs are handed to the pool
 at once, so a Ctrl-C leaves no queue behind: the runs in flight are killed and marked as not done.
 """
 
@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import errno
 import sys
+from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Future, ThreadPoolExecutor, wait
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, ClassVar, TextIO
@@ -19,8 +20,9 @@ from ..execution import execute, fail_preparation, fail_unrun
 from ..process import kill_running, reset_stop
 from ..runs import Run
 from ..workspace import DONE, os_reason
-from .base import CampaignOutcome, role, unfinished
+from .base import CampaignOutcome, unfinished
 from .display import display_for
+from .ordering import estimates, longest_first, work_kind
 from .progress import Progress
 from .stepping import step_fraction
 
@@ -35,7 +37,8 @@ WORKSPACE_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS}
 
 @dataclass
 class _Schedule:
-    """Which runs wait for which bed, and which can start now: beds first, then in the plan's order.
+    """Which runs wait for which bed, and which can start now: the longest remaining chain of work first
+    (executors/ordering.py), ties in the plan's order.
 
     The plan's order holds also for runs released late by their bed: a convergence study orders its
     impacts by repeat so that a study stopped early holds whole pairs on the first impact points, and an
@@ -44,12 +47,14 @@ class _Schedule:
 
     waiting: dict[str, list[Run]] = field(default_factory=dict)
     ready: list[Run] = field(default_factory=list)
-    position: dict[str, int] = field(default_factory=dict)
+    key: Callable[[Run], tuple] = lambda run: (0,)
 
     @classmethod
-    def of(cls, runs: list[Run]) -> _Schedule:
-        schedule = cls(position={r.id: i for i, r in enumerate(runs)})
-        pending = set(schedule.position)
+    def of(cls, runs: list[Run], seconds: dict[str, float] | None = None) -> _Schedule:
+        """`seconds`: the estimate of each kind of work (ordering.estimates; default its priors)."""
+        per_kind = seconds or estimates([])
+        schedule = cls(key=longest_first(runs, lambda run: per_kind[work_kind(run)]))
+        pending = {r.id for r in runs}
         for run in runs:
             need = run.needs
             if need is not None and need.id in pending:
@@ -59,7 +64,7 @@ class _Schedule:
         return schedule
 
     def next_ready(self) -> Run:
-        self.ready.sort(key=lambda r: (role(r).order, self.position[r.id]))  # beds first: impacts wait on them
+        self.ready.sort(key=self.key)
         return self.ready.pop(0)
 
 
@@ -79,7 +84,9 @@ class LocalExecutor:
         todo = unfinished(plan, ws)
         progress = Progress(jobs=self.jobs, fraction_of=lambda run: step_fraction(run.folder(ws)))
         progress.plan([*plan.beds, *plan.impacts], todo)
-        schedule = _Schedule.of(todo)
+        pending = {r.id for r in todo}
+        schedule = _Schedule.of(todo, estimates((r, ws.status(r.folder(ws))) for r in [*plan.beds, *plan.impacts]
+                                                if r.id not in pending))
         outcome = CampaignOutcome()
         futures: dict[Future, Run] = {}
         pool = ThreadPoolExecutor(max_workers=self.jobs)
