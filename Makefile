@@ -80,8 +80,11 @@ docs: setup
 	$(BIN)/campaign report sweeps/smoke.yaml --workspace $(DOCS_WS) --tables-only
 	$(BIN)/python -m analysis.datadict $(DOCS_WS)/tables/columns.csv > docs/tables.md
 
+# BENCH_WS: the finished campaign whose records part 5 reads (critical path, idle core-seconds, beds' cost)
+BENCH_WS ?= runs/dun2022
 bench: setup
 	$(BIN)/python -m benchmarks.run
+	$(BIN)/python -m benchmarks.record --workspace $(BENCH_WS)
 	$(BIN)/python -m benchmarks.scale
 
 converge: setup

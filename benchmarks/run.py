@@ -32,6 +32,7 @@ from pathlib import Path
 
 from campaign.derive import derive_numerics, diameter_range_m, steps_for
 from campaign.execution import execute
+from campaign.executors.ordering import bed_work
 from campaign.physics import Pair, contact_time_s
 from campaign.plan import make_plan
 from campaign.process import run_liggghts
@@ -186,12 +187,9 @@ def faithful_wall_s(throughput: float, runs_root: Path = ROOT / "runs") -> tuple
     return psteps / throughput, "projected: its particle-steps over the measured all-active throughput"
 
 
-def bed_role(bed) -> str:
-    """What a bed run does, which sets its cost: drop (a loose packing settled from scratch), relax (a
-    settled bed brought to another stiffness) or wet (a dry bed given its liquid)."""
-    if bed.point["liquid"]["moisture"] > 0:
-        return "wet"
-    return "relax" if bed.parent is not None else "drop"
+bed_role = bed_work
+"""What a bed run does, which sets its cost: drop (a loose packing settled from scratch), relax (a
+settled bed brought to another stiffness) or wet (a dry bed given its liquid)."""
 
 
 def projected_campaign_s(plan, beds: dict, impacts: dict, jobs: int) -> float:

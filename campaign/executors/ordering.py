@@ -34,12 +34,15 @@ workspace has finished runs of that kind."""
 def work_kind(run: Any) -> str:
     """What a run does, which sets its cost: impact, or a bed's drop (from its loose packing), relax
     (a settled bed brought to another stiffness) or wet (a dry bed given its liquid)."""
-    if role(run).counted:
-        return "impact"
-    point = getattr(run, "point", None) or {}
+    return "impact" if role(run).counted else bed_work(run)
+
+
+def bed_work(bed: Any) -> str:
+    """What a bed run does: drop, relax or wet (work_kind of a bed)."""
+    point = getattr(bed, "point", None) or {}
     if (point.get("liquid") or {}).get("moisture", 0) > 0:
         return "wet"
-    return "relax" if getattr(run, "parent", None) is not None else "drop"
+    return "relax" if getattr(bed, "parent", None) is not None else "drop"
 
 
 def estimates(finished: Iterable[tuple[Any, dict]]) -> dict[str, float]:
