@@ -122,3 +122,14 @@ def test_an_absent_or_partial_entry_is_not_taken(tmp_path):
     store.entry(bed.id).mkdir()
     (store.entry(bed.id) / "bed.data").write_text("half")
     assert "partial" in store.problem(bed)
+
+
+def test_a_bed_store_given_on_the_command_line_reaches_every_array_task(tmp_path):
+    from campaign.cli import main
+
+    store = tmp_path / "my store"
+    assert main(["run", str(SWEEPS / "smoke.yaml"), "--workspace", str(tmp_path / "given"), "--executor", "shell",
+                 "--bed-store", str(store)]) == 0
+    assert main(["run", str(SWEEPS / "smoke.yaml"), "--workspace", str(tmp_path / "not"), "--executor", "shell"]) == 0
+    given = (tmp_path / "given" / "shell" / "beds_dry.sh").read_text()
+    assert f"--bed-store '{store}'" in given and "--bed-store" not in (tmp_path / "not" / "shell" / "impacts.sh").read_text()
