@@ -97,19 +97,20 @@ def read_records(root: Path) -> list[Record]:
 
 
 def last_campaign(root: Path) -> dict[str, Any] | None:
-    """history.csv's last finished `campaign run`: started (Unix s), wall_s, jobs; None without one."""
+    """history.csv's last `campaign run` (finished or interrupted: its wall seconds are spent either way):
+    started (Unix s), wall_s, jobs, ended; None without one."""
     try:
         history = pd.read_csv(root / HISTORY)
     except (OSError, ValueError):
         return None
-    finished = history[history.get("ended", pd.Series(["finished"] * len(history))) == "finished"]
-    if finished.empty:
+    if history.empty:
         return None
-    row = finished.iloc[-1]
+    row = history.iloc[-1]
     started = _unix(str(row.started_utc).replace("Z", "+00:00"))
     if started is None:
         return None
-    return {"started_s": started, "wall_s": float(row.wall_s), "jobs": int(row.jobs)}
+    return {"started_s": started, "wall_s": float(row.wall_s), "jobs": int(row.jobs),
+            "ended": str(row.get("ended", "finished"))}
 
 
 def in_campaign(records: list[Record], campaign: dict[str, Any] | None) -> list[Record]:
@@ -212,6 +213,7 @@ def campaign_report(root: Path, bench_json: Path | None = None) -> dict[str, Any
     binary = (read_json(bench_json) or {}).get("particle_steps_per_s") if bench_json else None
     return {
         "workspace": str(root), "from_history": campaign is not None, "jobs": jobs, "wall_s": wall,
+        "ended": campaign["ended"] if campaign else None,
         "runs": len(records), "beds_settled": sum(r.kind == "bed" and not r.from_store for r in records),
         "beds_from_store": sum(r.from_store for r in records),
         "critical_path_s": length, "critical_path": [{"id": r.id, "work": r.work, "wall_s": r.wall_s} for r in path],
@@ -226,7 +228,8 @@ def campaign_report(root: Path, bench_json: Path | None = None) -> dict[str, Any
 
 def _print(report: dict[str, Any]) -> None:
     print(f"5. the campaign in {report['workspace']} ({report['runs']} runs, -j {report['jobs']}"
-          + ("" if report["from_history"] else "; no history.csv: every finished run") + ")")
+          + ("" if report["from_history"] else "; no history.csv: every finished run")
+          + ("; the campaign was interrupted: its finished runs" if report["ended"] == "interrupted" else "") + ")")
     print(f"   wall {report['wall_s']:.1f} s; critical path {report['critical_path_s']:.1f} s ("
           + " -> ".join(f"{s['work']} {s['wall_s']:.1f}" for s in report["critical_path"]) + ")")
     print(f"   idle core-seconds {report['idle_core_s']:.1f} of {report['jobs'] * report['wall_s']:.1f} "

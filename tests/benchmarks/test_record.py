@@ -94,3 +94,10 @@ def test_the_projection_plays_the_workspaces_sweep_through_both_orders(workspace
     assert proj["longest_first"]["makespan_s"] == pytest.approx(55.0)
     assert proj["beds_from_store"]["makespan_s"] == pytest.approx(10.0)
     assert proj["longest_first"]["makespan_s"] <= proj["order_before"]["makespan_s"]
+
+
+def test_an_interrupted_campaign_is_read_from_its_history_row_too(workspace):
+    history = pd.read_csv(workspace / "history.csv").assign(ended="interrupted")
+    history.to_csv(workspace / "history.csv", index=False)
+    report = record.campaign_report(workspace)
+    assert report["ended"] == "interrupted" and report["runs"] == 6 and report["jobs"] == 2
