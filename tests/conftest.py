@@ -17,9 +17,16 @@ SWEEPS = ROOT / "sweeps"
 
 _SESSION_STORE = tempfile.mkdtemp(prefix="campaign-bed-store-")
 os.environ["CAMPAIGN_BED_STORE"] = _SESSION_STORE
-"""The tests never write into the user's real bed store (~/.cache/campaign/beds): the session's
-fixtures (the smoke campaign) and every subprocess use a store of their own, under the temp folder; each
-test then gets an empty one (`_own_bed_store`), so no test takes a bed another one settled."""
+"""The tests never write into the user's real bed store (~/.cache/campaign/beds): every test gets an
+empty store of its own (`_own_bed_store`), and so does every module- or session-scoped fixture
+(pytest_fixture_setup: the smoke campaign, a module's reference workspace), so no test or fixture takes a
+bed another one settled."""
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_fixture_setup(fixturedef, request):
+    if fixturedef.scope != "function":
+        os.environ["CAMPAIGN_BED_STORE"] = tempfile.mkdtemp(dir=_SESSION_STORE)
 
 
 @pytest.fixture(autouse=True)
