@@ -60,6 +60,9 @@ class BatchExecutor:
     runs_per_task: int = 1
     """Impacts one task of the impacts array runs one after the other (--runs-per-task)."""
     python: str = sys.executable
+    bed_store: str | None = None
+    """--bed-store as given on the command line, passed on to every task (None: each task reads
+    CAMPAIGN_BED_STORE, which the schedulers pass on, else the default)."""
     out: TextIO | None = None
     err: TextIO | None = None
     poll_s: float | None = None
@@ -103,7 +106,7 @@ class BatchExecutor:
             atomic_write_json(ws.root / "sweep.json", plan.sweep.model_dump())
             return write_scripts(plan, ws, snapshot_text(Path(self.sweep_file)), self.scheduler, self.python,
                                  query=self.submit, tables_command=self.tables_command,
-                                 runs_per_task=self.runs_per_task)
+                                 runs_per_task=self.runs_per_task, bed_store=self.bed_store)
 
 
 def outcome_of(plan: Plan, ws: Workspace) -> CampaignOutcome:

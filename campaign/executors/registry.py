@@ -77,4 +77,5 @@ def executor_for(args: argparse.Namespace, sweep_file: Path, tables_command: str
     scheduler = cls(settings_from(args, cls.name, cls.Settings), jobs=args.jobs)
     return BatchExecutor(scheduler, sweep_file=sweep_file, submit=args.submit, wait=args.wait,
                          tables_command=tables_command,
-                         runs_per_task=1 if args.runs_per_task is None else args.runs_per_task)
+                         runs_per_task=1 if args.runs_per_task is None else args.runs_per_task,
+                         bed_store=getattr(args, "bed_store", None))
