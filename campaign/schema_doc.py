@@ -22,7 +22,7 @@ from pydantic.fields import FieldInfo
 from analysis.datadict import unit_of_name
 
 from .roles import NOT_BASE_BED, NOT_BED, NOT_RUN, RUNG, RUNG_RESTRICTABLE, WET_ONLY
-from .spec import SECTION_MODELS, Convergence, Rung, Sweep
+from .spec import SECTION_MODELS, AdaptiveRule, Convergence, Rung, Sweep
 
 SCHEMA_ID = "https://campaign.invalid/sweep.schema.json"
 """The `$id` the written schema carries: a name, never fetched (.invalid is reserved for that)."""
@@ -101,8 +101,9 @@ def _alternative(node: dict[str, Any]) -> tuple[str, str]:
 
 def describe_field(prop: dict[str, Any]) -> tuple[str, str]:
     """(type, allowed) of one field: an axis reads 'axis of numbers', a null alternative 'or null'."""
-    options = [o for o in prop.get("anyOf", [prop]) if o.get("type") != "null"]
-    nullable = len(options) < len(prop.get("anyOf", [prop]))
+    alternatives = prop.get("anyOf") or prop.get("oneOf") or [prop]  # oneOf: a tagged union (impact.repeats)
+    options = [o for o in alternatives if o.get("type") != "null"]
+    nullable = len(options) < len(alternatives)
     if len(options) == 1 and "anyOf" in options[0]:  # an axis that may be null
         options = options[0]["anyOf"]
     if len(options) == 2 and _is_axis(options[1]):
@@ -118,7 +119,8 @@ def describe_field(prop: dict[str, Any]) -> tuple[str, str]:
 def undescribed(models: dict[str, type] | None = None) -> list[str]:
     """The fields (section.field) without a description: the reference would leave a user guessing. A
     section is described by its model's docstring."""
-    models = models or {"": Sweep, **SECTION_MODELS, "convergence": Convergence, "convergence.rungs[]": Rung}
+    models = models or {"": Sweep, **SECTION_MODELS, "impact.repeats.adaptive": AdaptiveRule,
+                        "convergence": Convergence, "convergence.rungs[]": Rung}
     return [f"{prefix}.{name}".lstrip(".") for prefix, model in models.items()
             for name, field in model.model_fields.items()
             if not (field.description or getattr(field.annotation, "__doc__", None) in SECTION_DOCS)]
@@ -189,7 +191,8 @@ def markdown() -> str:
     top = {k: v for k, v in schema["properties"].items() if k not in SECTION_MODELS}
     out = [HEADER, "## The file", "", _doc(Sweep), "",
            *field_rows({"extends": None, **Sweep.model_fields}, top, ""), ""]
-    blocks = [*SECTION_MODELS.items(), ("convergence", Convergence), ("convergence.rungs[]", Rung)]
+    blocks = [*SECTION_MODELS.items(), ("impact.repeats.adaptive", AdaptiveRule), ("convergence", Convergence),
+              ("convergence.rungs[]", Rung)]
     for name, model in blocks:
         out += [f"## `{name}`", "", _doc(model), "",
                 *field_rows(model.model_fields, defs[model.__name__]["properties"], f"{name}."), ""]
