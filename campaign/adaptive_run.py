@@ -9,6 +9,7 @@ judging it again would spend alpha twice.
 from __future__ import annotations
 
 from collections.abc import Callable
+from pathlib import Path
 
 import pandas as pd
 
@@ -28,7 +29,7 @@ from .errors import EXIT_OK, SpecError
 from .executors.base import preflight
 from .integrity import is_done
 from .plan import Plan, make_plan
-from .spec import AdaptiveRule, Sweep
+from .spec import AdaptiveRule, Sweep, adaptive_rule
 from .tableset import table_generation
 from .workspace import Workspace
 
@@ -36,6 +37,12 @@ from .workspace import Workspace
 def adaptive_plan(sweep: Sweep, ws: Workspace, rule: AdaptiveRule) -> Plan:
     """The plan of every point the rounds so far have asked for (what status and report must see)."""
     return make_plan(sweep, planned_points(_state(ws, rule), rule))
+
+
+def sweep_plan(sweep: Sweep, root: Path) -> Plan:
+    """The plan every command works on: the sweep's, with an adaptive sweep's rounds in workspace `root`."""
+    rule = adaptive_rule(sweep.impact.repeats)
+    return make_plan(sweep) if rule is None else adaptive_plan(sweep, Workspace(root), rule)
 
 
 def _state(ws: Workspace, rule: AdaptiveRule):

@@ -21,7 +21,7 @@ from pathlib import Path
 import pandas as pd
 
 from .executors.base import preflight
-from .plan import Plan, make_plan
+from .plan import Plan
 from .spec import Sweep, load_sweep
 from .workspace import Workspace
 
@@ -32,9 +32,15 @@ class Campaign:
     def __init__(self, sweep_file: str | Path, workspace: str | Path | None = None):
         self.sweep_file = Path(sweep_file)
         self.sweep: Sweep = load_sweep(self.sweep_file)
-        self.runs: Plan = make_plan(self.sweep)
-        preflight(self.runs)  # every point runnable, as before any command
         self.root = Path(workspace) if workspace is not None else Path("runs") / self.sweep.name
+        preflight(self.runs)  # every point runnable, as before any command
+
+    @property
+    def runs(self) -> Plan:
+        """The plan, read afresh: an adaptive sweep's grows with the rounds its workspace has judged."""
+        from .adaptive_run import sweep_plan
+
+        return sweep_plan(self.sweep, self.root)
 
     def __repr__(self) -> str:
         return (f"Campaign({str(self.sweep_file)!r}: {len(self.runs.impacts)} impacts on {len(self.runs.beds)} "

@@ -238,16 +238,13 @@ def _dispatch(args: argparse.Namespace) -> int:
     if args.command == "schema":
         return _schema(args)
     from . import commands
-    from .adaptive_run import adaptive_plan
+    from .adaptive_run import sweep_plan
     from .executors.base import preflight
-    from .plan import make_plan
-    from .spec import adaptive_rule, load_sweep
-    from .workspace import Workspace
+    from .spec import load_sweep
 
     sweep = load_sweep(args.sweep)
     root = _workspace(args, sweep)
-    rule = adaptive_rule(sweep.impact.repeats)
-    plan = make_plan(sweep) if rule is None else adaptive_plan(sweep, Workspace(root), rule)
+    plan = sweep_plan(sweep, root)  # an adaptive sweep's: the points its rounds have reached
     preflight(plan)
     handler = getattr(commands, f"cmd_{args.command.replace('-', '_')}")
     return handler(plan, root, args)
