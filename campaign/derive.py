@@ -12,7 +12,7 @@ import math
 from dataclasses import asdict, dataclass
 from typing import Any
 
-from . import physics
+from . import contact_law, physics
 from .bedgen import loose_packing_height_m
 from .settings import Point, PointLike, as_point, as_section
 
@@ -45,6 +45,11 @@ class DerivedNumerics:
     max_overlap_fraction: float
     rayleigh_time_min_s: float
     skin_m: float
+    contact_law: str = "hooke"
+    kn_mean_pair_n_m: float = math.nan
+    paper_kn_fraction: float | None = None
+    spring: dict[str, float] | None = None
+    pair_error: dict[str, float] | None = None
 
     def as_record(self) -> dict[str, Any]:
         return asdict(self)
@@ -84,9 +89,11 @@ def simulated_youngs_pa(point: PointLike) -> float:
         return n.reduced_youngs_modulus_pa
     vc = n.characteristic_velocity_m_s
     target = n.max_overlap_fraction * point.grains.diameter_mean_m
-    youngs = physics.youngs_for_max_overlap_pa(_mean_pair(point), m.poissons_ratio, vc, vc, target)
-    # never stiffer than the physical material, never below what LIGGGHTS accepts
-    return float(min(m.youngs_modulus_pa, max(youngs, physics.LIGGGHTS_MIN_YOUNGS_PA)))
+    youngs = physics.youngs_for_max_overlap_pa(_mean_pair(point), m.poissons_ratio, vc, vc, target, n.contact_law)
+    # never stiffer than the physical material, never below what LIGGGHTS' youngsModulus accepts (the
+    # linear law's hooke/stiffness takes its spring without one)
+    floor = physics.LIGGGHTS_MIN_YOUNGS_PA if n.contact_law == "hooke" else 0.0
+    return float(min(m.youngs_modulus_pa, max(youngs, floor)))
 
 
 def base_bed_characteristic_velocity_m_s(point: PointLike) -> float:
@@ -128,7 +135,8 @@ def smallest_contact_time_s(point: PointLike, youngs_pa: float) -> float:
     dmin, _ = diameter_range_m(point.grains)
     pairs = [grain_pair(point, dmin, dmin), grain_pair(point, smallest_diameter_m(point), dmin)]
     vc = point.numerics.characteristic_velocity_m_s
-    return min(physics.contact_time_s(p, youngs_pa, m.poissons_ratio, vc, m.restitution_coefficient)
+    law = point.numerics.contact_law
+    return min(physics.contact_time_s(p, youngs_pa, m.poissons_ratio, vc, m.restitution_coefficient, law)
                for p in pairs)
 
 
@@ -142,7 +150,7 @@ def derive_numerics(point: PointLike, relaxed: bool = False) -> DerivedNumerics:
     smallest = smallest_diameter_m(point)
     t_c = smallest_contact_time_s(point, youngs)
     frac = timestep_fraction(point, relaxed)
-    overlap = physics.max_overlap_m(_mean_pair(point), youngs, m.poissons_ratio, vc, vc)
+    overlap = physics.max_overlap_m(_mean_pair(point), youngs, m.poissons_ratio, vc, vc, n.contact_law)
     skin_diameters = BED_SKIN_DIAMETERS if point.is_bed else n.neighbor_skin_diameters
     return DerivedNumerics(
         youngs_modulus_pa=youngs,
@@ -156,7 +164,28 @@ def derive_numerics(point: PointLike, relaxed: bool = False) -> DerivedNumerics:
         max_overlap_fraction=overlap / g.diameter_mean_m,
         rayleigh_time_min_s=physics.rayleigh_time_s(smallest / 2, g.density_kg_m3, youngs, m.poissons_ratio),
         skin_m=skin_diameters * g.diameter_mean_m,
+        **spring_record(point, youngs),
     )
+
+
+def spring_record(point: Point, youngs_pa: float) -> dict[str, Any]:
+    """The deck's normal spring of the mean pair, N/m, and on disks its fraction of the paper's
+    (E min/sum x 1 m at the physical E); for the linear law also what hooke/stiffness is given and its
+    error over the pairs of the size distribution (campaign/contact_law.py)."""
+    n, m, g = point.numerics, point.material, point.grains
+    mean = _mean_pair(point)
+    kn = physics.normal_stiffness_n_m(mean, youngs_pa, m.poissons_ratio, n.characteristic_velocity_m_s,
+                                      n.contact_law)
+    out: dict[str, Any] = {"contact_law": n.contact_law, "kn_mean_pair_n_m": kn}
+    if point.shortcuts.geometry == "disks":
+        paper = contact_law.paper_pair_kn_n_m(mean.radius_a_m, mean.radius_b_m, m.youngs_modulus_pa)
+        out["paper_kn_fraction"] = kn / paper
+    if n.contact_law == "linear_paper":
+        out["spring"] = contact_law.linear_spring(youngs_pa, mean, m.restitution_coefficient).as_record()
+        sizes = contact_law.size_quantiles_m(g.diameter_mean_m, g.diameter_std_m, g.truncation_sigma)
+        out["pair_error"] = contact_law.pair_error(sizes, g.density_kg_m3, youngs_pa, m.restitution_coefficient,
+                                                   g.diameter_mean_m).as_record()
+    return out
 
 
 def numerics_problems(point: PointLike) -> list[str]:
@@ -208,7 +237,8 @@ def _settle_spring_problems(point: Point) -> list[str]:
     landing = math.sqrt(2.0 * physics.G_M_S2 * loose_packing_height_m(point))
     dmin, _ = diameter_range_m(g)
     overlap = physics.max_overlap_m(grain_pair(point, dmin, dmin), b.settle_youngs_modulus_pa,
-                                    point.material.poissons_ratio, v_settle, landing) / g.diameter_mean_m
+                                    point.material.poissons_ratio, v_settle, landing,
+                                    point.numerics.contact_law) / g.diameter_mean_m
     if overlap > MAX_OVERLAP_AT_IMPACT:
         return [f"bed.settle_characteristic_velocity_m_s: {v_settle:g} m/s makes the base bed's spring so soft that "
                 f"grains landing at {landing:.2g} m/s (a free fall from the loose packing's top) would overlap by "
@@ -224,19 +254,28 @@ def _spring_problems(point: Point, num: DerivedNumerics) -> list[str]:
     """The simulated E within what LIGGGHTS takes, and the incident grain's spring stiff enough to mean
     something at its V_in."""
     imp, dmean = point.impact, point.grains.diameter_mean_m
-    problems = []
-    if num.youngs_modulus_pa < physics.LIGGGHTS_MIN_YOUNGS_PA:
+    problems = _law_problems(point)
+    if num.youngs_modulus_pa < physics.LIGGGHTS_MIN_YOUNGS_PA and num.contact_law == "hooke":
         problems.append(f"material.youngs_modulus_pa: the simulated E {num.youngs_modulus_pa:.3g} Pa is below "
                         f"LIGGGHTS' floor {physics.LIGGGHTS_MIN_YOUNGS_PA:g} Pa")
     overlap = physics.max_overlap_m(grain_pair(point, imp.incident_diameter_m, dmean), num.youngs_modulus_pa,
                                     point.material.poissons_ratio, num.characteristic_velocity_m_s,
-                                    imp.incident_velocity_m_s) / dmean
+                                    imp.incident_velocity_m_s, num.contact_law) / dmean
     if overlap > MAX_OVERLAP_AT_IMPACT:
         problems.append(
             f"numerics: at V_in = {imp.incident_velocity_m_s:g} m/s the incident grain would overlap a mean "
             f"grain by {overlap:.2f} <d> (more than {MAX_OVERLAP_AT_IMPACT:g}); raise the stiffness "
             "(max_overlap_fraction, reduced_youngs_modulus_pa) or characteristic_velocity_m_s")
     return problems
+
+
+def _law_problems(point: Point) -> list[str]:
+    """The paper's linear law is a spring per metre of thickness: it means something for disks only."""
+    if point.numerics.contact_law == "linear_paper" and point.shortcuts.geometry != "disks":
+        return ["numerics.contact_law: linear_paper is the paper's spring per metre of thickness of 2D disks; "
+                f"use it with shortcuts.geometry: disks (this point is {point.shortcuts.geometry}), or "
+                "contact_law: hooke"]
+    return []
 
 
 def _sleep_problems(point: Point) -> list[str]:

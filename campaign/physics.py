@@ -87,6 +87,28 @@ def hooke_kn_n_m(pair: Pair, youngs_pa: float, poisson: float, char_velocity_m_s
     return 16.0 / 15.0 * sr * yeff * (15.0 * pair.meff_kg * char_velocity_m_s**2 / (16.0 * sr * yeff)) ** 0.2
 
 
+CONTACT_LAWS = ("hooke", "linear_paper")
+"""The normal springs a deck can use: LIGGGHTS' `hooke` (the Hertz-equivalent spring at the characteristic
+velocity, from E and the pair's mass) or the paper's linear law (its eq. 9), rendered through
+`hooke/stiffness` (campaign/contact_law.py)."""
+
+LINEAR_DECK_SHARE = 0.5
+"""min(R_i, R_j)/(R_i + R_j) of the pair whose spring the linear law's deck uses for every pair: the mean
+pair, as every pair of equal grains: k_n = E x 1 m / 2 (campaign/contact_law.py measures what one spring for
+the whole size distribution costs)."""
+
+
+def normal_stiffness_n_m(pair: Pair, youngs_pa: float, poisson: float, char_velocity_m_s: float,
+                         law: str = "hooke") -> float:
+    """The normal spring a deck gives this pair, N/m (per metre of thickness for disks): hooke's, or the
+    linear law's one k_n per type pair, E x 1 m x LINEAR_DECK_SHARE (no Poisson ratio, no velocity)."""
+    if law == "linear_paper":
+        return youngs_pa * DISK_THICKNESS_M * LINEAR_DECK_SHARE
+    if law != "hooke":
+        raise ValueError(f"numerics.contact_law: {law!r} is not one of {', '.join(CONTACT_LAWS)}")
+    return hooke_kn_n_m(pair, youngs_pa, poisson, char_velocity_m_s)
+
+
 def damping_ratio_factor(restitution: float) -> float:
     """sqrt(ln^2 e + pi^2): ties the contact time of a damped linear spring to sqrt(meff/kn)."""
     ln_e = math.log(restitution)
@@ -94,32 +116,37 @@ def damping_ratio_factor(restitution: float) -> float:
 
 
 def contact_time_s(pair: Pair, youngs_pa: float, poisson: float, char_velocity_m_s: float,
-                   restitution: float) -> float:
+                   restitution: float, law: str = "hooke") -> float:
     """Duration of one binary collision of the damped linear spring (independent of impact speed).
 
     With gamma_n = sqrt(4 meff kn ln^2 e / (ln^2 e + pi^2)) the damped frequency is
-    sqrt(kn/meff) pi / sqrt(ln^2 e + pi^2), so t_c = sqrt(meff/kn) sqrt(ln^2 e + pi^2).
+    sqrt(kn/meff) pi / sqrt(ln^2 e + pi^2), so t_c = sqrt(meff/kn) sqrt(ln^2 e + pi^2). The linear law's
+    one damping per type pair is the mean pair's, so a smaller pair is a little less damped and its
+    contact a little shorter than this: by (1 - zeta^2)^(1/2), under 0.1% at e = 0.9.
     """
-    kn = hooke_kn_n_m(pair, youngs_pa, poisson, char_velocity_m_s)
+    kn = normal_stiffness_n_m(pair, youngs_pa, poisson, char_velocity_m_s, law)
     return math.sqrt(pair.meff_kg / kn) * damping_ratio_factor(restitution)
 
 
 def max_overlap_m(pair: Pair, youngs_pa: float, poisson: float, char_velocity_m_s: float,
-                  impact_velocity_m_s: float) -> float:
+                  impact_velocity_m_s: float, law: str = "hooke") -> float:
     """Largest overlap of an undamped linear spring hit at this normal speed: v sqrt(meff/kn).
 
     The dashpot only lowers it, so this bounds the overlap from above.
     """
-    kn = hooke_kn_n_m(pair, youngs_pa, poisson, char_velocity_m_s)
+    kn = normal_stiffness_n_m(pair, youngs_pa, poisson, char_velocity_m_s, law)
     return impact_velocity_m_s * math.sqrt(pair.meff_kg / kn)
 
 
 def youngs_for_max_overlap_pa(pair: Pair, poisson: float, char_velocity_m_s: float,
-                              impact_velocity_m_s: float, overlap_m: float) -> float:
-    """Invert max_overlap_m for E: kn scales as Yeff^(4/5), so the inversion is closed-form."""
+                              impact_velocity_m_s: float, overlap_m: float, law: str = "hooke") -> float:
+    """Invert max_overlap_m for E: hooke's kn scales as Yeff^(4/5), the linear law's as E, so the
+    inversion is closed-form."""
+    kn_needed = pair.meff_kg * impact_velocity_m_s**2 / overlap_m**2
+    if law == "linear_paper":
+        return kn_needed / (DISK_THICKNESS_M * LINEAR_DECK_SHARE)
     sr = math.sqrt(pair.reff_m)
     c = 16.0 / 15.0 * sr * (15.0 * pair.meff_kg * char_velocity_m_s**2 / (16.0 * sr)) ** 0.2
-    kn_needed = pair.meff_kg * impact_velocity_m_s**2 / overlap_m**2
     yeff = (kn_needed / c) ** 1.25
     return yeff * 2.0 * (1.0 - poisson**2)
 

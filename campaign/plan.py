@@ -142,8 +142,12 @@ def settle_numerics(point: dict[str, Any]) -> dict[str, Any]:
     """The numerics of the base bed a soft-settled point's beds are relaxed from: the settle stiffness and
     what the spring also depends on, so every impact stiffness (every rung) starts from one packing."""
     settings = as_point(point)
-    return {"stiffness_policy": "reduced", "reduced_youngs_modulus_pa": settings.bed.settle_youngs_modulus_pa,
-            "characteristic_velocity_m_s": base_bed_characteristic_velocity_m_s(settings)}
+    out = {"stiffness_policy": "reduced", "reduced_youngs_modulus_pa": settings.bed.settle_youngs_modulus_pa,
+           "characteristic_velocity_m_s": base_bed_characteristic_velocity_m_s(settings)}
+    # the base bed settles under the point's own contact law (hooke's, the default, left out as ids leave it)
+    if settings.numerics.contact_law != "hooke":
+        out["contact_law"] = settings.numerics.contact_law
+    return out
 
 
 def settle_point(point: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:

@@ -25,6 +25,7 @@ from .derive import (  # noqa: F401  (stiffness_stages_pa: tests/campaign/test_s
     impact_steps,
     relaxation_rest_speed_m_s,
     sleep_settings,
+    spring_record,
     stage_timesteps,
     steps_for,
     stiffness_stages_pa,
@@ -118,9 +119,16 @@ def template_hash() -> str:
     return h.hexdigest()[:16]
 
 
+CONTACT_MODELS = {"hooke": "hooke", "linear_paper": "hooke/stiffness"}
+"""The LIGGGHTS normal model of each contact law (numerics.contact_law)."""
+
+
 def contact_context(point: PointLike, num: DerivedNumerics) -> dict[str, Any]:
     m = as_point(point).material
     return {
+        "law": num.contact_law,
+        "model": CONTACT_MODELS[num.contact_law],
+        "spring": num.spring,
         "youngs_modulus_pa": num.youngs_modulus_pa,
         "poissons_ratio": m.poissons_ratio,
         "restitution_coefficient": m.restitution_coefficient,
@@ -182,6 +190,7 @@ def bed_context(point: PointLike, run_id: str, seed: int, parent_point: PointLik
         parent_e = derive_numerics(parent_point).youngs_modulus_pa
         for youngs, stage_dt in stage_timesteps(point, num, parent_e):
             stages.append({"youngs_modulus_pa": youngs, "timestep_s": stage_dt,
+                           "spring": spring_record(point, youngs).get("spring"),
                            **_cooling_loop(point, stage_dt, cooling_time)})
     ctx = base_context(point, num, run_id)
     ctx.update({

@@ -326,6 +326,16 @@ class Numerics(Section):
         "max_overlap: the E at which the largest-V_in impact on a mean grain overlaps "
         "max_overlap_fraction of <d>",
     )
+    contact_law: Literal["hooke", "linear_paper"] = Field(
+        "hooke",
+        description="hooke: LIGGGHTS' `hooke`, the Hertz-equivalent spring of each pair at "
+        "characteristic_velocity_m_s (on unit-thickness disks 70 GPa gives 2.0e6 N/m for the mean pair); "
+        "linear_paper: the paper's linear law k_n = E min(R_i,R_j)/(R_i+R_j) per metre of thickness (3.5e10 "
+        "N/m at 70 GPa), through `hooke/stiffness` with the mean pair's k_n, k_t = k_n and hooke's damping "
+        "of the mean pair for every pair (the pairs' error is in each statepoint's numerics); disks only. "
+        "The E it is taken at is the stiffness policy's, so reduced_youngs_modulus_pa / E is the fraction "
+        "of the paper's k_n",
+    )
     reduced_youngs_modulus_pa: axis(Num, ge=5.0e6, le=1.0e12) | None = Field(
         None, description="E used when stiffness_policy is reduced, Pa (LIGGGHTS' floor is 5e6)"
     )

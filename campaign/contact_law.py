@@ -1,0 +1,110 @@
+"""The paper's linear contact law on disks as LIGGGHTS `hooke/stiffness` numbers, and what one spring per
+atom-type pair costs a bed whose diameters are a Gaussian.
+
+Dun et al. (2022) eq. 9 use a linear spring k_n = E min(R_i, R_j)/(R_i + R_j) per unit thickness (PFC 2D)
+with a dashpot set from the restitution coefficient. LIGGGHTS' `hooke` derives its spring from E and the
+pair's mass at a characteristic velocity instead (on unit-thickness disks 70 GPa gives 2.0e6 N/m for the
+mean pair, the paper 3.5e10 N/m). `model hooke/stiffness` takes k_n, k_t, gamma_n and gamma_t per
+atom-type pair: with one grain type, one spring stands for every pair. It is the mean pair's (every equal
+pair's: E x 1 m / 2); `pair_error` says how far each pair of the size distribution is from its own
+paper spring and restitution. SI units throughout; springs in N/m per metre of thickness.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy import stats
+
+from . import physics
+
+KT_OVER_KN = 1.0
+"""k_t/k_n of the linear law's deck: hooke's own (LIGGGHTS `hooke` without ktToKnUser has k_t = k_n), so the
+two laws differ only in the normal spring. The paper's k_t = k_n/(lambda nu) names an empirical lambda
+(its ref. 41) without a value."""
+
+SIZE_QUANTILES = 41
+"""Diameters at this many mid-quantiles of the truncated Gaussian stand for the size distribution in
+`pair_error`: every pair of them, each equally likely (two grains drawn independently)."""
+
+
+@dataclass(frozen=True)
+class LinearSpring:
+    """What `hooke/stiffness` takes for the one type pair: springs N/m, damping per unit mass 1/s
+    (LIGGGHTS multiplies gamman and gammat by the pair's effective mass)."""
+
+    kn_n_m: float
+    kt_n_m: float
+    gamman_per_s: float
+    gammat_per_s: float
+
+    def as_record(self) -> dict[str, float]:
+        return asdict(self)
+
+
+def paper_pair_kn_n_m(radius_a_m: float, radius_b_m: float, youngs_pa: float) -> float:
+    """The paper's spring of one pair: E min(R_i, R_j)/(R_i + R_j) x 1 m."""
+    return youngs_pa * physics.DISK_THICKNESS_M * min(radius_a_m, radius_b_m) / (radius_a_m + radius_b_m)
+
+
+def damping_ratio(restitution: float) -> float:
+    """zeta of the linear spring-dashpot whose restitution is e: -ln e / sqrt(ln^2 e + pi^2)."""
+    return -math.log(restitution) / physics.damping_ratio_factor(restitution)
+
+
+def linear_spring(youngs_pa: float, mean_pair: physics.Pair, restitution: float) -> LinearSpring:
+    """The deck's spring at this E: the mean pair's k_n, and the damping `hooke` gives that pair,
+    gamma_n = sqrt(4 meff k_n ln^2 e / (ln^2 e + pi^2)), entered per unit mass; gamma_t = gamma_n as
+    `hooke` (tangential_damping on)."""
+    kn = physics.normal_stiffness_n_m(mean_pair, youngs_pa, 0.0, 0.0, "linear_paper")
+    gamma = 2.0 * damping_ratio(restitution) * math.sqrt(kn / mean_pair.meff_kg)
+    return LinearSpring(kn_n_m=kn, kt_n_m=KT_OVER_KN * kn, gamman_per_s=gamma, gammat_per_s=gamma)
+
+
+def pair_restitution(pair: physics.Pair, spring: LinearSpring) -> float:
+    """The normal restitution the deck's one spring and damping give this pair: zeta = meff gamma_n /
+    (2 sqrt(meff k_n)), e = exp(-pi zeta / sqrt(1 - zeta^2)); 0 when overdamped."""
+    zeta = spring.gamman_per_s * math.sqrt(pair.meff_kg / spring.kn_n_m) / 2.0
+    return 0.0 if zeta >= 1.0 else math.exp(-math.pi * zeta / math.sqrt(1.0 - zeta * zeta))
+
+
+def size_quantiles_m(mean_m: float, std_m: float, sigma: float, n: int = SIZE_QUANTILES) -> np.ndarray:
+    """Diameters at n mid-quantiles of N(mean, std) truncated at +- sigma std (campaign/bedgen.py's draw)."""
+    return mean_m + std_m * stats.truncnorm.ppf((np.arange(n) + 0.5) / n, -sigma, sigma)
+
+
+@dataclass(frozen=True)
+class PairError:
+    """One spring and damping for every pair, against each pair's own paper spring (k_n = E min/sum)
+    and the set restitution, over the pairs of the size distribution."""
+
+    kn_used_n_m: float
+    kn_pair_mean_n_m: float
+    kn_pair_min_n_m: float
+    kn_rel_error_mean: float
+    kn_rel_error_max: float
+    restitution_pair_min: float
+    restitution_pair_max: float
+
+    def as_record(self) -> dict[str, float]:
+        return asdict(self)
+
+
+def pair_error(diameters_m: np.ndarray, density_kg_m3: float, youngs_pa: float, restitution: float,
+               mean_diameter_m: float) -> PairError:
+    """Over every pair of these diameters: the paper's k_n of the pair against the one used (|k_used/k_pair
+    - 1|, mean and largest), and the restitution the one damping gives each pair."""
+    radii = np.asarray(diameters_m) / 2.0
+    mean_pair = physics.Pair(mean_diameter_m / 2, mean_diameter_m / 2, density_kg_m3, "disks")
+    spring = linear_spring(youngs_pa, mean_pair, restitution)
+    a, b = np.meshgrid(radii, radii)
+    k_pair = youngs_pa * physics.DISK_THICKNESS_M * np.minimum(a, b) / (a + b)
+    rel = np.abs(spring.kn_n_m / k_pair - 1.0)
+    e = [pair_restitution(physics.Pair(ra, rb, density_kg_m3, "disks"), spring)
+         for ra, rb in zip(a.ravel(), b.ravel())]
+    return PairError(kn_used_n_m=spring.kn_n_m, kn_pair_mean_n_m=float(k_pair.mean()),
+                     kn_pair_min_n_m=float(k_pair.min()), kn_rel_error_mean=float(rel.mean()),
+                     kn_rel_error_max=float(rel.max()), restitution_pair_min=float(min(e)),
+                     restitution_pair_max=float(max(e)))

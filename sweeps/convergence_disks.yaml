@@ -1,0 +1,37 @@
+# The disks' stiffness ladder under the paper's linear law (numerics.contact_law: linear_paper,
+# k_n = E min(R_i,R_j)/(R_i+R_j) per metre of thickness through hooke/stiffness): the disks regime's
+# scene (sweeps/dun2022_disks.yaml) at V_in = 1, 4, 7 m/s, dry and w = 0.03, on the same packing and the
+# same seeded impact points at every rung:
+#   campaign converge sweeps/convergence_disks.yaml -j 2
+# Pairing: one bed, dropped and cooled at the softest rung (1e-4 of the paper's k_n: E 7e6 Pa, k_n 3.5e6
+# N/m) and relaxed in x10 stages to each stiffer rung, and wetted from that. Each rung is compared with
+# the next stiffer one; the reference is the stiffest rung run (1e-2 of the paper's k_n). The paper's own
+# rung (k_n 3.5e10 N/m) needs dt ~1.4e-8 s, an hour of CPU or more per impact: it is not run, so the
+# ladder speaks only where its last two rungs agree within their paired intervals.
+# Result and costs: docs/notebook/2026-12-24-disks-contact-law.md.
+extends: dun2022_disks.yaml
+name: convergence_disks
+description: the disks' stiffness ladder of the paper's linear law (1e-4 to 1e-2 of its k_n), paired impacts
+
+bed:
+  count: 1                       # one packing; its seeded impact points are the pairs
+  settle_youngs_modulus_pa: 7.0e6
+
+impact:
+  incident_velocity_m_s: [1, 4, 7]
+  repeats: 3
+
+liquid:
+  moisture: [0, 0.03]
+
+numerics:
+  contact_law: linear_paper
+  stiffness_policy: reduced
+  reduced_youngs_modulus_pa: 7.0e6   # the ladder's softest rung: 1e-4 of the paper's E and k_n
+
+convergence:
+  faithful: kn1e-2
+  rungs:
+    - {name: kn1e-2, settings: {numerics.reduced_youngs_modulus_pa: 7.0e8}}
+    - {name: kn1e-3, compare_to: kn1e-2, settings: {numerics.reduced_youngs_modulus_pa: 7.0e7}}
+    - {name: kn1e-4, compare_to: kn1e-3, settings: {numerics.reduced_youngs_modulus_pa: 7.0e6}}
