@@ -64,7 +64,12 @@ def cmd_find(plan: Plan, root: Path, args: argparse.Namespace) -> int:
 
 
 def cmd_validate(plan: Plan, root: Path, args: argparse.Namespace) -> int:
+    from .contact_law import spring_text
+    from .derive import derive_numerics
+
     print(f"{args.sweep}: valid; {len(plan.impacts)} impacts on {len(plan.beds)} beds")
+    for text in dict.fromkeys(spring_text(derive_numerics(run.point)) for run in plan.impacts):
+        print(f"  {text}")
     return EXIT_OK
 
 
@@ -285,6 +290,7 @@ def cmd_run_one(plan: Plan, root: Path, args: argparse.Namespace) -> int:
 
 
 def _dry_run(plan: Plan, ws: Workspace) -> int:
+    from .contact_law import spring_text
     from .derive import derive_numerics
     from .render import bed_context, impact_context, render
 
@@ -304,6 +310,7 @@ def _dry_run(plan: Plan, ws: Workspace) -> int:
           f"{len(todo_impacts)} of {len(plan.impacts)} impacts in {ws.root}")
     print(f"first point: E_sim {num.youngs_modulus_pa:.3g} Pa, dt {num.timestep_s:.3g} s "
           f"({num.timestep_fraction:g} t_c), largest overlap {num.max_overlap_fraction:.3g} <d>")
+    print(f"first point: {spring_text(num)}")
     return EXIT_OK
 
 

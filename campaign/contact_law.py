@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
+from typing import Any
 
 import numpy as np
 from scipy import stats
@@ -108,3 +109,20 @@ def pair_error(diameters_m: np.ndarray, density_kg_m3: float, youngs_pa: float, 
                      kn_pair_min_n_m=float(k_pair.min()), kn_rel_error_mean=float(rel.mean()),
                      kn_rel_error_max=float(rel.max()), restitution_pair_min=float(min(e)),
                      restitution_pair_max=float(max(e)))
+
+
+def spring_text(num: Any) -> str:
+    """One line on a point's normal spring for `campaign validate` and `run --dry-run` (num: its
+    derive.DerivedNumerics): the law, k_n of the mean pair, its fraction of the paper's, and for the
+    linear law what its one spring costs the size distribution's pairs."""
+    law, kn = num.contact_law, num.kn_mean_pair_n_m
+    text = f"contact law {law}, k_n {kn:.3g} N/m for the mean pair"
+    fraction = getattr(num, "paper_kn_fraction", None)
+    if fraction is not None:
+        text += f" ({fraction:.3g} of the paper's k_n)"
+    err = getattr(num, "pair_error", None)
+    if err:
+        text += (f"; one k_n for every pair: |k_n/k_pair - 1| mean {err['kn_rel_error_mean']:.3g}, largest "
+                 f"{err['kn_rel_error_max']:.3g}, pair restitution {err['restitution_pair_min']:.3g}-"
+                 f"{err['restitution_pair_max']:.3g} over the size distribution's pairs")
+    return text
