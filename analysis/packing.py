@@ -32,6 +32,18 @@ def _segment_area(r: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     return primitive(hi) - primitive(lo)
 
 
+def touching_pairs(x_m: np.ndarray, z_m: np.ndarray, radius_m: np.ndarray, length_m: float) -> np.ndarray:
+    """Index pairs (n, 2) of the grains that overlap, x periodic over length_m (x already in [0, length))."""
+    x, z, r = (np.asarray(a, float) for a in (x_m, z_m, radius_m))
+    # periodic in x only: z is given a box far larger than the bed, so it never wraps
+    tree = cKDTree(np.column_stack([x, z]), boxsize=[length_m, 1e3 * (z.max() + 1.0)])
+    pairs = tree.query_pairs(2.0 * r.max(), output_type="ndarray")
+    dx = np.abs(x[pairs[:, 0]] - x[pairs[:, 1]])
+    dx = np.minimum(dx, length_m - dx)
+    dist = np.hypot(dx, z[pairs[:, 0]] - z[pairs[:, 1]])
+    return pairs[dist < r[pairs[:, 0]] + r[pairs[:, 1]]]
+
+
 def packing_stats(x_m: np.ndarray, z_m: np.ndarray, radius_m: np.ndarray, length_m: float,
                   d_mean_m: float) -> dict[str, Any]:
     """Porosity, coordination, rattler fraction, surface roughness and depth of one bed (module doc)."""
@@ -48,14 +60,7 @@ def packing_stats(x_m: np.ndarray, z_m: np.ndarray, radius_m: np.ndarray, length
         return out
     area = _segment_area(r, lo - z, hi - z).sum()
     out["porosity"] = 1.0 - float(area) / (length_m * (hi - lo))
-    pts = np.column_stack([x, z])
-    # periodic in x only: z is given a box far larger than the bed, so it never wraps
-    tree = cKDTree(pts, boxsize=[length_m, 1e3 * (z.max() + 1.0)])
-    pairs = tree.query_pairs(2.0 * r.max(), output_type="ndarray")
-    dx = np.abs(x[pairs[:, 0]] - x[pairs[:, 1]])
-    dx = np.minimum(dx, length_m - dx)
-    dist = np.hypot(dx, z[pairs[:, 0]] - z[pairs[:, 1]])
-    touching = pairs[dist < r[pairs[:, 0]] + r[pairs[:, 1]]]
+    touching = touching_pairs(x, z, r, length_m)
     count = np.bincount(touching.ravel(), minlength=x.size) + (z - r < 0).astype(int)
     bulk = (z > lo) & (z < hi)
     out["coordination"] = float(count[bulk].mean())

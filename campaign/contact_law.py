@@ -45,9 +45,9 @@ class LinearSpring:
         return asdict(self)
 
 
-def paper_pair_kn_n_m(radius_a_m: float, radius_b_m: float, youngs_pa: float) -> float:
-    """The paper's spring of one pair: E min(R_i, R_j)/(R_i + R_j) x 1 m."""
-    return youngs_pa * physics.DISK_THICKNESS_M * min(radius_a_m, radius_b_m) / (radius_a_m + radius_b_m)
+def paper_pair_kn_n_m(radius_a_m: Any, radius_b_m: Any, youngs_pa: float) -> Any:
+    """The paper's spring of a pair (or of arrays of pairs): E min(R_i, R_j)/(R_i + R_j) x 1 m."""
+    return youngs_pa * physics.DISK_THICKNESS_M * np.minimum(radius_a_m, radius_b_m) / np.add(radius_a_m, radius_b_m)
 
 
 def damping_ratio(restitution: float) -> float:
@@ -95,16 +95,22 @@ class PairError:
 
 def pair_error(diameters_m: np.ndarray, density_kg_m3: float, youngs_pa: float, restitution: float,
                mean_diameter_m: float) -> PairError:
-    """Over every pair of these diameters: the paper's k_n of the pair against the one used (|k_used/k_pair
-    - 1|, mean and largest), and the restitution the one damping gives each pair."""
-    radii = np.asarray(diameters_m) / 2.0
+    """Over every pair of these diameters (each equally likely): `pairs_error`."""
+    a, b = np.meshgrid(np.asarray(diameters_m) / 2.0, np.asarray(diameters_m) / 2.0)
+    return pairs_error(a.ravel(), b.ravel(), density_kg_m3, youngs_pa, restitution, mean_diameter_m)
+
+
+def pairs_error(radii_a_m: np.ndarray, radii_b_m: np.ndarray, density_kg_m3: float, youngs_pa: float,
+                restitution: float, mean_diameter_m: float) -> PairError:
+    """Over these pairs (a bed's contacts, say): the paper's k_n of each pair against the one used
+    (|k_used/k_pair - 1|, mean and largest), and the restitution the one damping gives each pair."""
+    a, b = np.asarray(radii_a_m, float), np.asarray(radii_b_m, float)
     mean_pair = physics.Pair(mean_diameter_m / 2, mean_diameter_m / 2, density_kg_m3, "disks")
     spring = linear_spring(youngs_pa, mean_pair, restitution)
-    a, b = np.meshgrid(radii, radii)
-    k_pair = youngs_pa * physics.DISK_THICKNESS_M * np.minimum(a, b) / (a + b)
+    k_pair = paper_pair_kn_n_m(a, b, youngs_pa)
     rel = np.abs(spring.kn_n_m / k_pair - 1.0)
     e = [pair_restitution(physics.Pair(ra, rb, density_kg_m3, "disks"), spring)
-         for ra, rb in zip(a.ravel(), b.ravel())]
+         for ra, rb in zip(a, b)]
     return PairError(kn_used_n_m=spring.kn_n_m, kn_pair_mean_n_m=float(k_pair.mean()),
                      kn_pair_min_n_m=float(k_pair.min()), kn_rel_error_mean=float(rel.mean()),
                      kn_rel_error_max=float(rel.max()), restitution_pair_min=float(min(e)),

@@ -179,7 +179,7 @@ def spring_record(point: Point, youngs_pa: float) -> dict[str, Any]:
     out: dict[str, Any] = {"contact_law": n.contact_law, "kn_mean_pair_n_m": kn}
     if point.shortcuts.geometry == "disks":
         paper = contact_law.paper_pair_kn_n_m(mean.radius_a_m, mean.radius_b_m, m.youngs_modulus_pa)
-        out["paper_kn_fraction"] = kn / paper
+        out["paper_kn_fraction"] = float(kn / paper)
     if n.contact_law == "linear_paper":
         out["spring"] = contact_law.linear_spring(youngs_pa, mean, m.restitution_coefficient).as_record()
         sizes = contact_law.size_quantiles_m(g.diameter_mean_m, g.diameter_std_m, g.truncation_sigma)

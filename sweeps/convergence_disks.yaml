@@ -4,14 +4,15 @@
 # same seeded impact points at every rung:
 #   campaign converge sweeps/convergence_disks.yaml -j 2
 # Pairing: one bed, dropped and cooled at the softest rung (1e-4 of the paper's k_n: E 7e6 Pa, k_n 3.5e6
-# N/m) and relaxed in x10 stages to each stiffer rung, and wetted from that. Each rung is compared with
-# the next stiffer one; the reference is the stiffest rung run (1e-2 of the paper's k_n). The paper's own
-# rung (k_n 3.5e10 N/m) needs dt ~1.4e-8 s, an hour of CPU or more per impact: it is not run, so the
-# ladder speaks only where its last two rungs agree within their paired intervals.
+# N/m) and relaxed to each stiffer rung, and wetted from that. Each rung is compared with the next
+# stiffer one; the reference is the stiffest rung run (1e-3 of the paper's k_n). A 1e-2 rung costs about
+# 10x the softest per impact and the paper's own (k_n 3.5e10 N/m, dt ~1.4e-8 s) an hour of CPU or more
+# per impact: neither fits this study's budget, so the ladder speaks only as far as its last two rungs
+# agree within their paired intervals.
 # Result and costs: docs/notebook/2026-12-24-disks-contact-law.md.
 extends: dun2022_disks.yaml
 name: convergence_disks
-description: the disks' stiffness ladder of the paper's linear law (1e-4 to 1e-2 of its k_n), paired impacts
+description: the disks' stiffness ladder of the paper's linear law (1e-4 and 1e-3 of its k_n), paired impacts
 
 bed:
   count: 1                       # one packing; its seeded impact points are the pairs
@@ -19,7 +20,7 @@ bed:
 
 impact:
   incident_velocity_m_s: [1, 4, 7]
-  repeats: 3
+  repeats: 2
 
 liquid:
   moisture: [0, 0.03]
@@ -30,8 +31,7 @@ numerics:
   reduced_youngs_modulus_pa: 7.0e6   # the ladder's softest rung: 1e-4 of the paper's E and k_n
 
 convergence:
-  faithful: kn1e-2
+  faithful: kn1e-3
   rungs:
-    - {name: kn1e-2, settings: {numerics.reduced_youngs_modulus_pa: 7.0e8}}
-    - {name: kn1e-3, compare_to: kn1e-2, settings: {numerics.reduced_youngs_modulus_pa: 7.0e7}}
-    - {name: kn1e-4, compare_to: kn1e-3, settings: {numerics.reduced_youngs_modulus_pa: 7.0e6}}
+    - {name: kn1e-3, settings: {numerics.reduced_youngs_modulus_pa: 7.0e7}}
+    - {name: kn1e-4, settings: {numerics.reduced_youngs_modulus_pa: 7.0e6}}
