@@ -15,8 +15,7 @@ name: convergence_disks
 description: the disks' stiffness ladder of the paper's linear law (1e-4 and 1e-3 of its k_n), paired impacts
 
 bed:
-  count: 1                       # one packing; its seeded impact points are the pairs
-  settle_youngs_modulus_pa: 7.0e6
+  count: 1                       # one packing (dun2022_disks' first, at 1e-4 of the paper's k_n); its seeded impact points are the pairs
 
 impact:
   incident_velocity_m_s: [1, 4, 7]
@@ -24,11 +23,6 @@ impact:
 
 liquid:
   moisture: [0, 0.03]
-
-numerics:
-  contact_law: linear_paper
-  stiffness_policy: reduced
-  reduced_youngs_modulus_pa: 7.0e6   # the ladder's softest rung: 1e-4 of the paper's E and k_n
 
 convergence:
   faithful: kn1e-3

@@ -1,21 +1,30 @@
-# The paper's own regime: Dun et al. ran PFC 2D, whose grains are disks of unit thickness. The same
-# 280-impact campaign as sweeps/dun2022.yaml (every setting not given here is that file's), as
-# LIGGGHTS `dimension 2` disks: masses, energies and forces per metre of thickness. With disk masses
-# (1.30e-4 kg for a 0.25 mm grain, 6000x a sphere's) the paper's E = 70 GPa is soft enough: two mean
-# disks at 7 m/s overlap about 16% of <d>, so the physical E is run, and a liquid bridge is about 1%
-# of a disk's weight (Bond number ~0.012, recorded in each statepoint) instead of ~79 for spheres.
+# The paper's own regime: Dun et al. ran PFC 2D, whose grains are disks of unit thickness, with a linear
+# contact law, k_n = E min(R_i,R_j)/(R_i+R_j) per unit thickness (their eq. 9). The same 280-impact
+# campaign as sweeps/dun2022.yaml (every setting not given here is that file's), as LIGGGHTS
+# `dimension 2` disks under that law (numerics.contact_law: linear_paper, through hooke/stiffness):
+# masses, energies and forces per metre of thickness; a liquid bridge is about 1% of a disk's weight
+# (Bond number ~0.012, recorded in each statepoint) instead of ~79 for spheres.
+#
+# Stiffness: 1e-4 of the paper's k_n (E 7e6 Pa: k_n 3.5e6 N/m for the mean pair against 3.5e10), chosen
+# by the disks' paired ladder (sweeps/convergence_disks.yaml: 1e-4 against 1e-3 of the paper's k_n on the
+# same bed and impact points; docs/notebook/2026-12-24-disks-contact-law.md) and the overlap policy: two
+# mean disks at 7 m/s overlap 0.121 <d> (`campaign run sweeps/dun2022_disks.yaml --dry-run`). The paper's
+# own k_n needs dt ~1.4e-8 s, an hour of CPU or more per impact. One k_n stands for every pair (one atom
+# type): over a settled bed's 8718 contacts it is 12% stiffer than each pair's own on average (at most
+# 62%), and the pairs' restitution is 0.863-0.936 for the set 0.9 (python -m studies.contact_pairs).
+# The regime first run under this name was LIGGGHTS hooke at E = 70 GPa: sweeps/dun2022_disks_hooke.yaml.
 extends: dun2022.yaml
 name: dun2022_disks
-description: the paper's 280-impact campaign as 2D disks of unit thickness at the paper's E = 70 GPa
+description: the paper's 280-impact campaign as 2D disks under its linear contact law at 1e-4 of its k_n (3.5e6 N/m)
 
 bed:
-  # settled directly at the paper's E (no soft settle): a disk bed at 70 GPa has a time step no shorter
-  # than the monolayer's soft beds. (Relaxed beds once lost atoms and wet ones never settled: in 2D,
-  # write_data/read_data multiplied every disk's mass by 3/(4r); templates/bed.in.j2 now resets it.)
-  settle_youngs_modulus_pa: null
+  # dropped and settled at the impact's own spring: the soft settle's E is the impact's
+  settle_youngs_modulus_pa: 7.0e6
 
 numerics:
-  stiffness_policy: paper
+  contact_law: linear_paper
+  stiffness_policy: reduced
+  reduced_youngs_modulus_pa: 7.0e6   # 1e-4 of the paper's E = 70 GPa, so 1e-4 of its k_n
 
 shortcuts:
   geometry: disks
