@@ -27,5 +27,10 @@ liquid:
 convergence:
   faithful: kn1e-3
   rungs:
-    - {name: kn1e-3, settings: {numerics.reduced_youngs_modulus_pa: 7.0e7}}
+    # a dry disk bed relaxed to a stiffer spring does not come below 1e-5 m/s in reasonable time: under the
+    # drag a disk rolls down the surface's gentle slopes (no rolling resistance in 2D) at its terminal speed,
+    # 8e-5 m/s after 0.04 s and rising (the first try, 80 CPU s). Its relaxation ends below 3e-4 m/s, the
+    # wet beds' threshold (a disk that slow moves 0.06 <d> in an impact's 0.05 s); the 1e-4 rung's dry bed
+    # is the dropped base bed, settled to 1e-5 m/s.
+    - {name: kn1e-3, settings: {numerics.reduced_youngs_modulus_pa: 7.0e7, bed.relax_velocity_m_s: 3.0e-4}}
     - {name: kn1e-4, settings: {numerics.reduced_youngs_modulus_pa: 7.0e6}}
