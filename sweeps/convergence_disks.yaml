@@ -5,10 +5,10 @@
 #   campaign converge sweeps/convergence_disks.yaml -j 2
 # Pairing: one bed, dropped and cooled at the softest rung (1e-4 of the paper's k_n: E 7e6 Pa, k_n 3.5e6
 # N/m) and relaxed to each stiffer rung, and wetted from that. Each rung is compared with the next
-# stiffer one; the reference is the stiffest rung run (1e-3 of the paper's k_n). A 1e-2 rung costs about
-# 10x the softest per impact and the paper's own (k_n 3.5e10 N/m, dt ~1.4e-8 s) an hour of CPU or more
-# per impact: neither fits this study's budget, so the ladder speaks only as far as its last two rungs
-# agree within their paired intervals.
+# stiffer one; the reference is 1e-3 of the paper's k_n, run on every impact; 1e-2 (about 10x the
+# softest rung's CPU per impact) runs at 7 m/s only. The paper's own (k_n 3.5e10 N/m, dt ~1.6e-8 s at
+# t_c/5) would cost an hour of CPU or more per impact: it is not run, so the ladder speaks only as far
+# as its last two rungs agree within their paired intervals.
 # Result and costs: docs/notebook/2026-12-24-disks-contact-law.md.
 extends: dun2022_disks.yaml
 name: convergence_disks
@@ -34,3 +34,8 @@ convergence:
     # is the dropped base bed, settled to 1e-5 m/s.
     - {name: kn1e-3, settings: {numerics.reduced_youngs_modulus_pa: 7.0e7, bed.relax_velocity_m_s: 3.0e-4}}
     - {name: kn1e-4, settings: {numerics.reduced_youngs_modulus_pa: 7.0e6}}
+    # 1e-2 of the paper's k_n at 7 m/s only (the largest overlap; about 10x the 1e-4 rung's CPU per impact),
+    # against 1e-3: run with --rungs kn1e-2
+    - {name: kn1e-2, compare_to: kn1e-3,
+       settings: {numerics.reduced_youngs_modulus_pa: 7.0e8, bed.relax_velocity_m_s: 3.0e-4,
+                  impact.incident_velocity_m_s: 7}}
