@@ -31,8 +31,15 @@ SIZE_QUANTILES = 41
 `pair_error`: every pair of them, each equally likely (two grains drawn independently)."""
 
 
+class _Record:
+    """A dataclass recorded in statepoints as a plain dict of its fields."""
+
+    def as_record(self) -> dict[str, float]:
+        return asdict(self)  # type: ignore[call-overload]
+
+
 @dataclass(frozen=True)
-class LinearSpring:
+class LinearSpring(_Record):
     """What `hooke/stiffness` takes for the one type pair: springs N/m, damping per unit mass 1/s
     (LIGGGHTS multiplies gamman and gammat by the pair's effective mass)."""
 
@@ -40,9 +47,6 @@ class LinearSpring:
     kt_n_m: float
     gamman_per_s: float
     gammat_per_s: float
-
-    def as_record(self) -> dict[str, float]:
-        return asdict(self)
 
 
 def paper_pair_kn_n_m(radius_a_m: Any, radius_b_m: Any, youngs_pa: float) -> Any:
@@ -77,7 +81,7 @@ def size_quantiles_m(mean_m: float, std_m: float, sigma: float, n: int = SIZE_QU
 
 
 @dataclass(frozen=True)
-class PairError:
+class PairError(_Record):
     """One spring and damping for every pair, against each pair's own paper spring (k_n = E min/sum)
     and the set restitution, over the pairs of the size distribution."""
 
@@ -88,9 +92,6 @@ class PairError:
     kn_rel_error_max: float
     restitution_pair_min: float
     restitution_pair_max: float
-
-    def as_record(self) -> dict[str, float]:
-        return asdict(self)
 
 
 def pair_error(diameters_m: np.ndarray, density_kg_m3: float, youngs_pa: float, restitution: float,
