@@ -172,3 +172,19 @@ def test_liggghts_gives_each_disk_pair_the_restitution_the_one_damping_predicts(
     assert e == pytest.approx(predicted, rel=tol)
     if pair == "extreme":
         assert abs(predicted / 0.9 - 1) > 1.5 * tol  # the test tells the pair's own from the set restitution
+
+
+def test_validate_and_the_dry_run_say_the_spring(tmp_path, capsys):
+    from campaign.cli import main
+
+    from ..conftest import SWEEPS
+
+    assert main(["validate", str(SWEEPS / "dun2022_disks.yaml")]) == 0
+    said = capsys.readouterr().out
+    assert "contact law linear_paper, k_n 3.5e+06 N/m for the mean pair (0.0001 of the paper's k_n)" in said
+    assert "one k_n for every pair: |k_n/k_pair - 1| mean 0.122" in said
+    assert main(["run", str(SWEEPS / "dun2022_disks_hooke.yaml"), "--dry-run", "--workspace", str(tmp_path / "ws")]) == 0
+    said = capsys.readouterr().out
+    # the first disks regime: the paper's E under hooke, 5.8e-5 of the paper's spring, overlapping 0.158 <d>
+    assert "largest overlap 0.158 <d>" in said and "contact law hooke, k_n 2.04e+06 N/m" in said
+    assert "(5.83e-05 of the paper's k_n)" in said and "one k_n for every pair" not in said
