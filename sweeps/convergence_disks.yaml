@@ -15,7 +15,11 @@ name: convergence_disks
 description: the disks' stiffness ladder of the paper's linear law (1e-4 and 1e-3 of its k_n), paired impacts
 
 bed:
-  count: 1                       # one packing (dun2022_disks' first, at 1e-4 of the paper's k_n); its seeded impact points are the pairs
+  count: 1                       # one packing (dun2022_disks' first); its seeded impact points are the pairs
+  relax_velocity_m_s: null       # each rung says its own (the 1e-4 rung's dry bed is the dropped base bed)
+
+numerics:
+  reduced_youngs_modulus_pa: 7.0e6   # the softest rung's, so the sweep's own points are the 1e-4 rung's
 
 impact:
   incident_velocity_m_s: [1, 4, 7]

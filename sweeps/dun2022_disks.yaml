@@ -5,26 +5,32 @@
 # masses, energies and forces per metre of thickness; a liquid bridge is about 1% of a disk's weight
 # (Bond number ~0.012, recorded in each statepoint) instead of ~79 for spheres.
 #
-# Stiffness: 1e-4 of the paper's k_n (E 7e6 Pa: k_n 3.5e6 N/m for the mean pair against 3.5e10), chosen
-# by the disks' paired ladder (sweeps/convergence_disks.yaml: 1e-4 against 1e-3 of the paper's k_n on the
-# same bed and impact points; docs/notebook/2026-12-24-disks-contact-law.md) and the overlap policy: two
-# mean disks at 7 m/s overlap 0.121 <d> (`campaign run sweeps/dun2022_disks.yaml --dry-run`). The paper's
-# own k_n needs dt ~1.4e-8 s, an hour of CPU or more per impact. One k_n stands for every pair (one atom
-# type): over a settled bed's 8718 contacts it is 12% stiffer than each pair's own on average (at most
-# 62%), and the pairs' restitution is 0.863-0.936 for the set 0.9 (python -m studies.contact_pairs).
-# The regime first run under this name was LIGGGHTS hooke at E = 70 GPa: sweeps/dun2022_disks_hooke.yaml.
+# Stiffness: 1e-3 of the paper's k_n (E 7e7 Pa: k_n 3.5e7 N/m for the mean pair against 3.5e10), chosen
+# by the disks' paired ladder (sweeps/convergence_disks.yaml; docs/notebook/2026-12-24-disks-contact-law.md):
+# 1e-4 of the paper's k_n (two mean disks at 7 m/s overlapping 0.121 <d>, about the monolayer's 10% policy)
+# lowers e_r by 6.3 +- 4.7% against 1e-3 on 12 pairs (2 impact points), so the overlap policy is not
+# enough on disks; at 1e-3 they overlap 0.038 <d> (`campaign run sweeps/dun2022_disks.yaml --dry-run`).
+# The paper's own k_n needs dt ~1.6e-8 s, an hour of CPU or more per impact. One k_n stands for every
+# pair (one atom type): over a settled bed's 8718 contacts it is 12% stiffer than each pair's own on
+# average (at most 62%), and the pairs' restitution is 0.863-0.936 for the set 0.9
+# (python -m studies.contact_pairs). The regime first run under this name was LIGGGHTS hooke at
+# E = 70 GPa: sweeps/dun2022_disks_hooke.yaml.
 extends: dun2022.yaml
 name: dun2022_disks
-description: the paper's 280-impact campaign as 2D disks under its linear contact law at 1e-4 of its k_n (3.5e6 N/m)
+description: the paper's 280-impact campaign as 2D disks under its linear contact law at 1e-3 of its k_n (3.5e7 N/m)
 
 bed:
-  # dropped and settled at the impact's own spring: the soft settle's E is the impact's
+  # dropped and cooled at 1e-4 of the paper's k_n, relaxed from there to the impact's spring
   settle_youngs_modulus_pa: 7.0e6
+  # a dry disk bed relaxed to a stiffer spring does not come below 1e-5 m/s in reasonable time: under the
+  # drag a disk rolls down the surface's gentle slopes (no rolling resistance in 2D) at its terminal speed.
+  # The relaxation ends below 3e-4 m/s, the wet beds' threshold (a disk that slow moves 0.06 <d> in 0.05 s)
+  relax_velocity_m_s: 3.0e-4
 
 numerics:
   contact_law: linear_paper
   stiffness_policy: reduced
-  reduced_youngs_modulus_pa: 7.0e6   # 1e-4 of the paper's E = 70 GPa, so 1e-4 of its k_n
+  reduced_youngs_modulus_pa: 7.0e7   # 1e-3 of the paper's E = 70 GPa, so 1e-3 of its k_n
 
 shortcuts:
   geometry: disks

@@ -181,7 +181,7 @@ def test_validate_and_the_dry_run_say_the_spring(tmp_path, capsys):
 
     assert main(["validate", str(SWEEPS / "dun2022_disks.yaml")]) == 0
     said = capsys.readouterr().out
-    assert "contact law linear_paper, k_n 3.5e+06 N/m for the mean pair (0.0001 of the paper's k_n)" in said
+    assert "contact law linear_paper, k_n 3.5e+07 N/m for the mean pair (0.001 of the paper's k_n)" in said
     assert "one k_n for every pair: |k_n/k_pair - 1| mean 0.122" in said
     assert main(["run", str(SWEEPS / "dun2022_disks_hooke.yaml"), "--dry-run", "--workspace", str(tmp_path / "ws")]) == 0
     said = capsys.readouterr().out
