@@ -105,7 +105,7 @@ class Regime:
 
 MONOLAYER = Regime("monolayer", "monolayer of spheres, physical surface tension (Bond ~79)", "sweeps/dun2022.yaml",
                    ROOT / "runs" / "dun2022", ("make sweep",))
-DISKS = Regime("disks", "2D disks of unit thickness, the paper's linear law at 1e-4 of its k_n (Bond ~0.012)",
+DISKS = Regime("disks", "2D disks of unit thickness, the paper's linear law at 1e-3 of its k_n (Bond ~0.012)",
                "sweeps/dun2022_disks.yaml",
                ROOT / "runs" / "dun2022_disks",
                ("campaign run sweeps/dun2022_disks.yaml -j 2", "campaign report sweeps/dun2022_disks.yaml"))
@@ -287,7 +287,7 @@ def title_section(workspaces: dict[str, Workspace], generated: str) -> list[str]
             "**monolayer**, spheres whose centres lie in one plane with the physical surface tension of water, "
             f"so that a liquid bridge at contact pulls about 79 grain weights (Bond ~79; {recorded_note(mono)}), "
             "and the **disks**, the paper's own PFC 2D regime of disks of unit thickness under its linear contact "
-            "law at the stiffness the disks' ladder chose (sweeps/dun2022_disks.yaml says which), whose "
+            "law at 1e-3 of its k_n, not shown converged in stiffness (sweeps/dun2022_disks.yaml says why), whose "
             f"disk masses make the same bridge about 1% of a grain weight (Bond ~0.012; {recorded_note(disks)}). "
             "A **Bond-number scan** of the monolayer (V_in 1, 5, 7 m/s; w 0 and 0.03; Bond 0.012, 0.1, 1, 10, "
             "79, every Bond number on the same dry impacts) asks whether any cohesion strength reproduces "

@@ -5,11 +5,14 @@
 # masses, energies and forces per metre of thickness; a liquid bridge is about 1% of a disk's weight
 # (Bond number ~0.012, recorded in each statepoint) instead of ~79 for spheres.
 #
-# Stiffness: 1e-3 of the paper's k_n (E 7e7 Pa: k_n 3.5e7 N/m for the mean pair against 3.5e10), chosen
-# by the disks' paired ladder (sweeps/convergence_disks.yaml; docs/notebook/2026-12-24-disks-contact-law.md):
-# 1e-4 of the paper's k_n (two mean disks at 7 m/s overlapping 0.121 <d>, about the monolayer's 10% policy)
-# lowers e_r by 6.3 +- 4.7% against 1e-3 on 12 pairs (2 impact points), so the overlap policy is not
-# enough on disks; at 1e-3 they overlap 0.038 <d> (`campaign run sweeps/dun2022_disks.yaml --dry-run`).
+# Stiffness: 1e-3 of the paper's k_n (E 7e7 Pa: k_n 3.5e7 N/m for the mean pair against 3.5e10), the
+# stiffest rung the disks' paired ladder ran on every impact (sweeps/convergence_disks.yaml;
+# docs/notebook/2026-12-24-disks-contact-law.md). It is NOT shown converged: 1e-4 lowers e_r by 6.3 +-
+# 4.7% against 1e-3 (12 pairs on 2 impact points), and at 7 m/s 1e-2 raises e_r on one of the two points
+# by 9.6% again (0.620, 0.712, 0.780 at 1e-4, 1e-3, 1e-2; the other point within 2%): on that point e_r
+# rose at each tenfold stiffening, and where it stops is not known. The overlap policy (the
+# monolayer's 10% of <d>) is not enough on disks. Two mean disks at 7 m/s overlap 0.038 <d> at 1e-3
+# (`campaign run sweeps/dun2022_disks.yaml --dry-run`); 1e-2 costs 2.7-3.4x its CPU per impact.
 # The paper's own k_n needs dt ~1.6e-8 s, an hour of CPU or more per impact. One k_n stands for every
 # pair (one atom type): over a settled bed's 8718 contacts it is 12% stiffer than each pair's own on
 # average (at most 62%), and the pairs' restitution is 0.863-0.936 for the set 0.9
