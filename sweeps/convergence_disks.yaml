@@ -7,7 +7,8 @@
 # N/m) and relaxed to each stiffer rung, and wetted from that. Each rung is compared with the next
 # stiffer one; the reference is 1e-3 of the paper's k_n, run on every impact; 1e-2 (about 10x the
 # softest rung's CPU per impact) runs at 7 m/s only. The paper's own (k_n 3.5e10 N/m, dt ~1.6e-8 s at
-# t_c/5) would cost an hour of CPU or more per impact: it is not run, so the ladder speaks only as far
+# t_c/5, 10x shorter than 1e-2's: by that ratio ~8 and ~24 CPU minutes per dry and wet impact, not run)
+# is out of this study's reach, so the ladder speaks only as far
 # as its last two rungs agree within their paired intervals.
 # Result and costs: docs/notebook/2026-12-24-disks-contact-law.md.
 extends: dun2022_disks.yaml

@@ -14,7 +14,8 @@
 # monolayer's 10% of <d>) is not enough on disks. Two mean disks at 7 m/s overlap 0.038 <d> at 1e-3
 # (`campaign run sweeps/dun2022_disks.yaml --dry-run`); 1e-2 costs 2.8-3.0x its CPU
 # per impact at 7 m/s.
-# The paper's own k_n needs dt ~1.6e-8 s, an hour of CPU or more per impact. One k_n stands for every
+# The paper's own k_n needs dt ~1.6e-8 s, 10x shorter than 1e-2's (by that ratio, not run: ~8 and ~24 CPU
+# minutes per dry and wet impact with these cost cuts). One k_n stands for every
 # pair (one atom type): over a settled bed's 8718 contacts it is 12% stiffer than each pair's own on
 # average (at most 62%), and the pairs' restitution is 0.863-0.936 for the set 0.9
 # (python -m studies.contact_pairs). The regime first run under this name was LIGGGHTS hooke at
