@@ -5,8 +5,8 @@
 #   campaign converge sweeps/convergence_disks.yaml -j 2
 # Pairing: one bed, dropped and cooled at the softest rung (1e-4 of the paper's k_n: E 7e6 Pa, k_n 3.5e6
 # N/m) and relaxed to each stiffer rung, and wetted from that. Each rung is compared with the next
-# stiffer one; the reference is 1e-3 of the paper's k_n, run on every impact; 1e-2 (about 10x the
-# softest rung's CPU per impact) runs at 7 m/s only. The paper's own (k_n 3.5e10 N/m, dt ~1.6e-8 s at
+# stiffer one; the reference is 1e-3 of the paper's k_n, run on every impact; 1e-2 (8-9.5x the
+# softest rung's CPU per impact, measured) runs at 7 m/s only. The paper's own (k_n 3.5e10 N/m, dt ~1.6e-8 s at
 # t_c/5, 10x shorter than 1e-2's: by that ratio ~8 and ~24 CPU minutes per dry and wet impact, not run)
 # is out of this study's reach, so the ladder speaks only as far
 # as its last two rungs agree within their paired intervals.
