@@ -18,7 +18,8 @@ from .settings import PointLike, as_point
 
 @dataclass(frozen=True)
 class LoosePacking:
-    """Grains on a jittered lattice above the floor, not touching, ready to be dropped."""
+    """The grains a base bed starts from and its box: a loose packing above the floor, not touching, ready
+    to be dropped (loose_packing), or a deposit at rest on it (campaign/deposit.py)."""
 
     diameters_m: np.ndarray
     x_m: np.ndarray

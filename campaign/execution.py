@@ -39,6 +39,7 @@ from . import __version__, physics
 from .bedgen import loose_packing, write_data_file
 from .binary import liggghts_path, version_banner
 from .checksums import file_record, fingerprint
+from .deposit import deposit
 from .derive import derive_numerics, sleep_settings
 from .process import run_liggghts
 from .provenance import gathered
@@ -101,14 +102,18 @@ def bed_outputs_problem(bed: BedRun, run_dir: Path) -> str | None:
 
 
 def _bed_inputs(ws: Workspace, bed: BedRun, run_dir: Path) -> None:
-    """A relaxed bed reads its parent's grains; a dropped one its seeded loose packing."""
+    """A relaxed bed reads its parent's grains; a dropped one its seeded loose packing; a deposited one
+    its seeded deposition (campaign/deposit.py)."""
     point = bed.settings
     g, b = point.grains, point.bed
     if bed.parent is not None:
         link(run_dir, ws.bed_dir(bed.parent.id) / BED_DATA, "parent.data")
         return
-    packing = loose_packing(bed.seed, g.count, g.diameter_mean_m, g.diameter_std_m, g.truncation_sigma,
-                            b.length_diameters, b.drop_height_diameters, version=b.loose_packing_version)
+    sizes = (bed.seed, g.count, g.diameter_mean_m, g.diameter_std_m, g.truncation_sigma, b.length_diameters)
+    if b.preparation == "deposit":
+        packing = deposit(*sizes, version=b.loose_packing_version)
+    else:
+        packing = loose_packing(*sizes, b.drop_height_diameters, version=b.loose_packing_version)
     write_data_file(run_dir / "grains.data", packing, g.density_kg_m3, point.shortcuts.geometry)
 
 

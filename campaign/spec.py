@@ -120,8 +120,8 @@ class Material(Section):
 LOOSE_PACKING_VERSIONS = (1,)
 """The loose-packing generators campaign/bedgen.py has (bed.loose_packing_version)."""
 
-BED_PREPARATIONS = ("drop",)
-"""How a base bed is made from its loose packing (bed.preparation; issue 30 adds deposit)."""
+BED_PREPARATIONS = ("drop", "deposit")
+"""How a base bed is made: dropped from its loose packing, or deposited grain by grain (bed.preparation)."""
 
 ID_NEUTRAL_VALUES = {("bed", "loose_packing_version"): 1, ("bed", "preparation"): "drop"}
 """Settings whose run ids leave out this value rather than their default: the value every workspace's
@@ -223,17 +223,24 @@ class Bed(Section):
     )
     loose_packing_version: Literal[LOOSE_PACKING_VERSIONS] = Field(
         1,
-        description="which generator draws the seeded loose packing a base bed drops from (campaign/bedgen.py): "
-        "1, rows of grains with random gaps. A changed generator is a new version, never a change of 1, so a "
-        "bed id always means the same grains (tests/campaign/test_bedgen.py pins version 1's first grains); "
-        "ids leave out version 1, the generator of every bed made before this setting existed",
+        description="which version of the generator draws the seeded grains a base bed starts from: the loose "
+        "packing it drops from (campaign/bedgen.py: 1, rows of grains with random gaps), or, with preparation "
+        "deposit, the deposition (campaign/deposit.py: 1, Visscher-Bolsterli in the plane). A changed "
+        "generator is a new version, never a change of 1, so a bed id always means the same grains "
+        "(tests/campaign/test_bedgen.py and test_deposit.py pin version 1's grains); ids leave out version 1, "
+        "the generator of every bed made before this setting existed",
     )
     preparation: Literal[BED_PREPARATIONS] = Field(
         "drop",
-        description="how a base bed is made from its loose packing: drop, the packing falls onto the floor "
-        "and is cooled by the drag until at rest (drop_height_diameters, drop_time_factor, cooling_time_s). "
-        "A bed made from a parent bed (wetted, or brought to another stiffness) is made from that bed. "
-        "ids leave out drop, the preparation of every bed made before this setting existed",
+        description="how a base bed is made: drop, its loose packing falls onto the floor and is cooled by the "
+        "drag until at rest (drop_height_diameters, drop_time_factor, cooling_time_s); deposit (a cost cut), "
+        "the same seeded diameters are placed one at a time by a geometric deposition (each falls at a seeded "
+        "x and rolls to its first resting place on two grains below, or the floor), then the binary relaxes "
+        "the packing under gravity with the cooling drag and the quiet stage, without a drop "
+        "(drop_height_diameters and drop_time_factor unused). A bed made from a parent bed (wetted, or "
+        "brought to another stiffness) is made from that bed, so it inherits its parent's preparation. "
+        "ids leave out drop, the preparation of every bed made before this setting existed; deposit keys "
+        "new beds",
     )
 
 
