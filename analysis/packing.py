@@ -7,7 +7,11 @@ From grain centres and radii (a monolayer in the x-z plane, x periodic, floor at
 - coordination: mean number of touching neighbours (centre distance < Ri + Rj) per grain of that slab,
   and the fraction of its grains with fewer than two (rattlers);
 - surface roughness: the standard deviation of the surface profile (top of the grains, 1 <d> window);
-- depth: the mean surface height, in <d>.
+- depth: the mean surface height, in <d>;
+- size segregation with depth: the least-squares slope of grain diameter (in <d>) against depth below
+  the mean surface (in <d>) over every grain above the floor margin (positive: larger grains lie
+  deeper), and the mean diameter of the surface layer (centres within 5 <d> of the mean surface) over
+  that of the bulk slab (above 1: larger grains on top, the layer an impact excavates).
 """
 
 from __future__ import annotations
@@ -32,6 +36,19 @@ def _segment_area(r: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     return primitive(hi) - primitive(lo)
 
 
+def size_segregation(z_m: np.ndarray, radius_m: np.ndarray, top_m: float, lo_m: float, hi_m: float,
+                     d_mean_m: float) -> dict[str, float]:
+    """The size-depth slope and the surface layer's size ratio (module doc); the bulk slab is lo..hi m."""
+    above = z_m > lo_m
+    depth = (top_m - z_m[above]) / d_mean_m
+    size = 2.0 * radius_m[above] / d_mean_m
+    slope = float(np.polyfit(depth, size, 1)[0]) if np.ptp(depth) > 0 else math.nan
+    surface = z_m > hi_m
+    bulk = (z_m > lo_m) & ~surface
+    ratio = float(radius_m[surface].mean() / radius_m[bulk].mean()) if surface.any() and bulk.any() else math.nan
+    return {"size_depth_slope": slope, "surface_size_ratio": ratio}
+
+
 def packing_stats(x_m: np.ndarray, z_m: np.ndarray, radius_m: np.ndarray, length_m: float,
                   d_mean_m: float) -> dict[str, Any]:
     """Porosity, coordination, rattler fraction, surface roughness and depth of one bed (module doc)."""
@@ -46,6 +63,7 @@ def packing_stats(x_m: np.ndarray, z_m: np.ndarray, radius_m: np.ndarray, length
     if hi <= lo:
         out.update(porosity=math.nan, coordination=math.nan, rattler_fraction=math.nan)
         return out
+    out.update(size_segregation(z, r, top, lo, hi, d_mean_m))
     area = _segment_area(r, lo - z, hi - z).sum()
     out["porosity"] = 1.0 - float(area) / (length_m * (hi - lo))
     pts = np.column_stack([x, z])

@@ -31,14 +31,16 @@ class RecordedRun:
     """The splash definitions the run was made with (the point's analysis block)."""
     timestep_s: float | None = None
     """The time step the run used (the record's derived numerics), s."""
+    bed_preparation: str = "drop"
+    """How its (base) bed was made, bed.preparation: drop (every record before the setting existed) or deposit."""
 
     @classmethod
     def of(cls, statepoint: dict[str, Any]) -> RecordedRun:
         """From a statepoint (or from a bare point, as older callers hand one)."""
         point = statepoint.get("point") or statepoint
-        grains, impact, liquid, analysis = _blocks(point, "grains", "impact", "liquid", "analysis")
+        grains, impact, liquid, analysis, bed = _blocks(point, "grains", "impact", "liquid", "analysis", "bed")
         (numerics,) = _blocks(statepoint, "numerics")
         return cls(moisture=liquid.get("moisture", 0.0), diameter_mean_m=grains.get("diameter_mean_m"),
                    incident_velocity_m_s=impact.get("incident_velocity_m_s"),
                    geometry=geometry_of(statepoint), analysis=dict(analysis),
-                   timestep_s=numerics.get("timestep_s"))
+                   timestep_s=numerics.get("timestep_s"), bed_preparation=bed.get("preparation", "drop"))

@@ -132,7 +132,7 @@ def ejecta_rows(run_dirs: Iterable[Path], planned: Planned = None) -> pd.DataFra
 
 
 def beds_table(bed_dirs: Iterable[Path]) -> pd.DataFrame:
-    """One row per finished bed: how it was made (parent, stiffness, moisture), its packing
+    """One row per finished bed: how it was made (parent, stiffness, moisture, preparation), its packing
     (analysis/packing.py) and what it cost."""
     rows = []
     for bed_dir in bed_dirs:
@@ -141,7 +141,8 @@ def beds_table(bed_dirs: Iterable[Path]) -> pd.DataFrame:
             continue
         row = {"bed_id": sp["id"], "bed_index": sp.get("bed_index"), "parent_bed_id": sp.get("parent_bed_id"),
                "moisture": RecordedRun.of(sp).moisture,
-               "youngs_modulus_pa": (sp.get("numerics") or {}).get("youngs_modulus_pa")}
+               "youngs_modulus_pa": (sp.get("numerics") or {}).get("youngs_modulus_pa"),
+               "preparation": RecordedRun.of(sp).bed_preparation}
         row.update({k: status.get(k) for k in COST_COLUMNS})
         row.update({f"packing.{k}": v for k, v in (status.get("packing") or {}).items()})
         rows.append(row)

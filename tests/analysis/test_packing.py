@@ -46,3 +46,20 @@ def test_square_lattice_four_neighbours_and_lost_grains_make_rattlers():
     small = r.copy()
     small[(z > 15 * d) & (z < 25 * d)] = d / 4
     assert packing_stats(x, z, small, 60 * a, d)["rattler_fraction"] > 0.2
+
+
+def test_size_segregation_tells_larger_grains_below_from_larger_grains_on_top():
+    """A square lattice whose lower rows hold larger grains, then the same lattice upside down in size;
+    an unsorted one reads no slope."""
+    d = 2.5e-4
+    a = d * (1 - 1e-6)
+    gx, gz = np.meshgrid(np.arange(60) * a, d / 2 + np.arange(40) * a)
+    x, z = gx.ravel(), gz.ravel()
+    grading = 1.1 - 0.2 * (z - z.min()) / np.ptp(z)  # 1.1 <d>/2 at the floor, 0.9 at the top
+    coarse_below = packing_stats(x, z, d / 2 * grading, 60 * a, d)
+    coarse_on_top = packing_stats(x, z, d / 2 * grading[::-1], 60 * a, d)
+    unsorted = packing_stats(x, z, np.full(x.size, d / 2), 60 * a, d)
+    assert coarse_below["size_depth_slope"] > 0 > coarse_on_top["size_depth_slope"]
+    assert coarse_below["surface_size_ratio"] < 1 < coarse_on_top["surface_size_ratio"]
+    assert unsorted["size_depth_slope"] == pytest.approx(0.0, abs=1e-9)
+    assert unsorted["surface_size_ratio"] == pytest.approx(1.0)
