@@ -17,11 +17,14 @@ From grain centres and radii (a monolayer in the x-z plane, x periodic, floor at
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from scipy.spatial import cKDTree
 
+from .datafile import read_data_file
+from .plane import to_plane
 from .surface import surface_profile
 
 SLAB_MARGIN_DIAMETERS = 5.0
@@ -79,3 +82,13 @@ def packing_stats(x_m: np.ndarray, z_m: np.ndarray, radius_m: np.ndarray, length
     out["coordination"] = float(count[bulk].mean())
     out["rattler_fraction"] = float((count[bulk] < 2).mean())
     return out
+
+
+def bed_file_packing(path: Path, geometry: str, d_mean_m: float, length_m: float) -> dict[str, Any]:
+    """A bed's record from its data file (bed.data, either geometry): grains, depth to its highest grain's
+    top in <d>, and packing_stats; what a finished bed's status.json holds, and what a study recomputes
+    for beds recorded before a measure existed."""
+    atoms = to_plane(read_data_file(path).atoms, geometry)
+    return {"grains": int(len(atoms)),
+            "depth_diameters": float((atoms.z + atoms.diameter / 2).max() / d_mean_m),
+            "packing": packing_stats(atoms.x, atoms.z, atoms.diameter / 2, length_m, d_mean_m)}

@@ -31,8 +31,7 @@ from analysis.files import (
 )
 from analysis.health import impact_problem, read_full_dump
 from analysis.logfile import run_cost
-from analysis.packing import packing_stats
-from analysis.plane import to_plane
+from analysis.packing import bed_file_packing
 from analysis.splash import analyse_impact
 
 from . import __version__, physics
@@ -119,12 +118,8 @@ def _bed_inputs(ws: Workspace, bed: BedRun, run_dir: Path) -> None:
 
 def _packing(bed: BedRun, run_dir: Path) -> dict[str, Any]:
     point = bed.settings
-    atoms = to_plane(read_data_file(run_dir / BED_DATA).atoms, point.shortcuts.geometry)
     dmean = point.grains.diameter_mean_m
-    length = point.bed.length_diameters * dmean
-    return {"grains": int(len(atoms)),
-            "depth_diameters": float((atoms.z + atoms.diameter / 2).max() / dmean),
-            "packing": packing_stats(atoms.x, atoms.z, atoms.diameter / 2, length, dmean)}
+    return bed_file_packing(run_dir / BED_DATA, point.shortcuts.geometry, dmean, point.bed.length_diameters * dmean)
 
 
 def execute_impact(ws: Workspace, run: ImpactRun) -> dict[str, Any]:
