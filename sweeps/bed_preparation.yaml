@@ -1,14 +1,17 @@
 # Does a deposited bed (bed.preparation: deposit) give the splash of a dropped one? The two are
 # different packings of the same seeded grains, so impacts pair by nothing but the impact point and
-# only many beds and points decide: 10 bed seeds per method, dry, V_in = 1, 4, 7 m/s, 2 seeded impact
-# points per bed (repeats 20 on 10 beds; repeat r is the same point on both methods). 120 impacts.
+# only many beds and points decide: 10 bed seeds per method, dry, V_in = 1, 4, 7 m/s, one seeded impact
+# point per bed (repeats 10 on 10 beds; repeat r is the same point on both methods and every V_in): 60
+# impacts. Sized by its CPU: a bed chain (base bed and its relaxation to the impact's E) costs about
+# 130 CPU s deposited and 200 dropped, an impact about 4; repeats: 20 adds a second point per bed and
+# keeps the finished impacts.
 #   campaign run sweeps/bed_preparation.yaml -j 2
 #   python -m studies.bed_preparation runs/bed_preparation
 # The study compares the methods unpaired (means over beds and points, 95% intervals) and their beds'
 # packing (tables/beds.csv). Result: docs/notebook/2026-12-24-bed-preparation.md.
 extends: dun2022.yaml
 name: bed_preparation
-description: deposited against dropped beds, 10 seeds each, dry, V_in 1, 4, 7 m/s, 2 points per bed
+description: deposited against dropped beds, 10 seeds each, dry, V_in 1, 4, 7 m/s, one point per bed
 
 bed:
   count: 10
@@ -16,7 +19,7 @@ bed:
 
 impact:
   incident_velocity_m_s: [1, 4, 7]
-  repeats: 20
+  repeats: 10
 
 liquid:
   moisture: [0]
