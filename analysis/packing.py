@@ -45,7 +45,7 @@ def size_segregation(z_m: np.ndarray, radius_m: np.ndarray, top_m: float, lo_m: 
     above = z_m > lo_m
     depth = (top_m - z_m[above]) / d_mean_m
     size = 2.0 * radius_m[above] / d_mean_m
-    slope = float(np.polyfit(depth, size, 1)[0]) if np.ptp(depth) > 0 else math.nan
+    slope = float(np.polyfit(depth, size, 1)[0]) if depth.size > 1 and np.ptp(depth) > 0 else math.nan
     surface = z_m > hi_m
     bulk = (z_m > lo_m) & ~surface
     ratio = float(radius_m[surface].mean() / radius_m[bulk].mean()) if surface.any() and bulk.any() else math.nan
@@ -63,10 +63,10 @@ def packing_stats(x_m: np.ndarray, z_m: np.ndarray, radius_m: np.ndarray, length
     lo, hi = SLAB_MARGIN_DIAMETERS * d_mean_m, top - SLAB_MARGIN_DIAMETERS * d_mean_m
     out: dict[str, Any] = {"grains": int(x.size), "depth_diameters": top / d_mean_m,
                            "surface_roughness_diameters": float(np.std(surface.z_m)) / d_mean_m}
+    out.update(size_segregation(z, r, top, lo, hi, d_mean_m))
     if hi <= lo:
         out.update(porosity=math.nan, coordination=math.nan, rattler_fraction=math.nan)
         return out
-    out.update(size_segregation(z, r, top, lo, hi, d_mean_m))
     area = _segment_area(r, lo - z, hi - z).sum()
     out["porosity"] = 1.0 - float(area) / (length_m * (hi - lo))
     pts = np.column_stack([x, z])
