@@ -40,6 +40,20 @@ def truncated_normal(rng: np.random.Generator, n: int, mean: float, std: float, 
     return out[:n]
 
 
+def seeded_strip(seed: int, count: int, mean_m: float, std_m: float, sigma: float,
+                 length_diameters: float) -> tuple[np.random.Generator, np.ndarray, float, float]:
+    """A base bed's first draws, shared by every preparation so that one seed means one set of grains:
+    the generator (its next draws place them), the diameters (m), the largest possible one (m) and the
+    strip's length (m)."""
+    rng = np.random.default_rng(seed)
+    d = truncated_normal(rng, count, mean_m, std_m, sigma)
+    d_max = mean_m + sigma * std_m
+    length = length_diameters * mean_m
+    if length < 2 * d_max:
+        raise ValueError("bed.length_diameters: the bed is shorter than two of its largest grains")
+    return rng, d, d_max, length
+
+
 ROW_GAP_DIAMETERS = 0.05
 """Smallest gap between neighbouring grains of the initial rows, in <d>: none touches at the start."""
 
@@ -58,12 +72,7 @@ def loose_packing(seed: int, count: int, mean_m: float, std_m: float, sigma: flo
     """
     if version != 1:
         raise ValueError(f"bed.loose_packing_version: {version!r}; this generator is version 1")
-    rng = np.random.default_rng(seed)
-    d = truncated_normal(rng, count, mean_m, std_m, sigma)
-    d_max = mean_m + sigma * std_m
-    length = length_diameters * mean_m
-    if length < 2 * d_max:
-        raise ValueError("bed.length_diameters: the bed is shorter than two of its largest grains")
+    rng, d, d_max, length = seeded_strip(seed, count, mean_m, std_m, sigma, length_diameters)
     gap = ROW_GAP_DIAMETERS * mean_m
     x = np.empty(count)
     z = np.empty(count)

@@ -7,7 +7,7 @@ of grains in x-z). It is a packing at rest before LIGGGHTS sees it, so the binar
 under gravity (the cooling and quiet stages of templates/bed.in.j2) instead of dropping a loose
 column: seconds of numpy in place of the drop's minutes of CPU.
 
-The diameters are the drop's (campaign/bedgen.truncated_normal, the same first draws of the same
+The diameters are the drop's (campaign/bedgen.seeded_strip, the same first draws of the same
 seed), so a deposited and a dropped bed of one seed hold the same grains in another arrangement.
 This is version 1 of the deposition (bed.loose_packing_version); tests/campaign/test_deposit.py pins
 its grains, so a bed id always means the same positions.
@@ -22,7 +22,7 @@ import math
 
 import numpy as np
 
-from .bedgen import LoosePacking, truncated_normal
+from .bedgen import LoosePacking, seeded_strip
 
 ANGLE_TOLERANCE_RAD = 1e-9
 """A contact found at (or before) the angle a grain already stands at is the one it is leaving."""
@@ -148,12 +148,7 @@ def deposit(seed: int, count: int, mean_m: float, std_m: float, sigma: float, le
     highest grain."""
     if version != 1:
         raise ValueError(f"bed.loose_packing_version: {version!r}; the deposition is version 1")
-    rng = np.random.default_rng(seed)
-    d = truncated_normal(rng, count, mean_m, std_m, sigma)
-    d_max = mean_m + sigma * std_m
-    length = length_diameters * mean_m
-    if length < 2 * d_max:
-        raise ValueError("bed.length_diameters: the bed is shorter than two of its largest grains")
+    rng, d, d_max, length = seeded_strip(seed, count, mean_m, std_m, sigma, length_diameters)
     xs = rng.uniform(0.0, length, count)
     pile = _Pile(d / 2.0, length)
     for i in range(count):
