@@ -7,7 +7,8 @@ over beds and points of each method and their difference with a Welch 95% interv
 all three. The packing of the beds the impacts ran on (porosity, coordination, roughness, depth, size
 segregation with depth: analysis/packing.py, recomputed from each bed.data so that beds recorded
 before a measure existed have it) and the CPU of each bed's whole chain (its base bed and the
-relaxation to the impact's E) are given per method, mean [95%] over beds. Markdown to stdout or --out.
+relaxation to the impact's E) are given per method, mean [95%] over beds, and each stage's CPU and
+steps. Markdown to stdout or --out.
 
     python -m studies.bed_preparation runs/bed_preparation [--out FILE]
 """
@@ -72,6 +73,18 @@ def packing_table(leaves: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
+def stage_costs(ws: Path, beds: pd.DataFrame) -> str:
+    """Per method and stage (base bed, relaxation to the impact's E): CPU s and steps (status.json),
+    mean [95%] over every finished bed of that stage, impacted or not."""
+    steps = [((read_json(ws / "beds" / b / "status.json") or {}).get("cost") or {}).get("steps") for b in beds.bed_id]
+    beds = beds.assign(stage=beds.parent_bed_id.notna().map({False: "base", True: "relaxation"}),
+                       steps=pd.to_numeric(pd.Series(steps, index=beds.index), errors="coerce"))
+    lines = ["| method | stage | CPU s | steps |", "|---|---|---|---|"]
+    for (method, stage), sub in beds.groupby(["preparation", "stage"]):
+        lines.append(f"| {method} | {stage} | {_cell(sub.cpu_time_s)} | {_cell(sub.steps)} |")
+    return "\n".join(lines) + "\n"
+
+
 def splash_rows(runs: pd.DataFrame) -> list[dict]:
     """Per observable and V_in (and all V_in): both methods' means, deposit - drop and its interval."""
     rows = []
@@ -107,6 +120,8 @@ def report(ws: Path) -> str:
     return ("## Bed preparation: deposit against drop\n\n"
             f"Workspace `{ws}`. Beds the impacts ran on, mean [95%] over beds:\n\n"
             + packing_table(impacted_beds(ws, beds[beds.moisture == 0]))
+            + "\nWhat each stage of a bed chain cost, mean [95%] over its beds:\n\n"
+            + stage_costs(ws, beds[beds.moisture == 0])
             + "\nSplash numbers, unpaired (the packings differ), mean [95%] over beds and points (the "
             "interval over the beds' means: points on one bed share its packing); the difference with a "
             "Welch 95% interval:\n\n" + splash_table(runs))

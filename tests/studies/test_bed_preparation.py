@@ -10,7 +10,7 @@ import pytest
 
 from campaign.bedgen import loose_packing, write_data_file
 from campaign.deposit import deposit
-from studies.bed_preparation import impacted_beds, packing_table, splash_rows, splash_table
+from studies.bed_preparation import impacted_beds, packing_table, splash_rows, splash_table, stage_costs
 
 SIZES = dict(count=300, mean_m=2.5e-4, std_m=2.5e-5, sigma=2.0, length_diameters=20)
 
@@ -59,3 +59,6 @@ def test_the_packing_table_reads_each_beds_data_file(tmp_path):
     assert leaves.loc["deposit", "chain_cpu_s"] == 10.0
     table = packing_table(leaves.reset_index())
     assert "| drop | " in table and "| deposit | " in table
+    (tmp_path / "beds" / "deposit" / "status.json").write_text(json.dumps({"cost": {"steps": 1234}}))
+    costs = stage_costs(tmp_path, pd.DataFrame(bed_rows))
+    assert "| deposit | base | 10 (n=1) | 1234 (n=1) |" in costs and "| drop | base | 100 (n=1) | nan (n=0) |" in costs
