@@ -2,9 +2,10 @@
 # different packings of the same seeded grains, so impacts pair by nothing but the impact point and
 # only many beds and points decide: 10 bed seeds per method, dry, V_in = 1, 4, 7 m/s, one seeded impact
 # point per bed (repeats 10 on 10 beds; repeat r is the same point on both methods and every V_in): 60
-# impacts. Sized by its CPU: a bed chain (base bed and its relaxation to the impact's E) costs about
-# 130 CPU s deposited and 200 dropped, an impact about 4; repeats: 20 adds a second point per bed and
-# keeps the finished impacts.
+# impacts. Sized by its CPU: a bed chain (base bed and its relaxation to the impact's E) cost 181 CPU s
+# dropped and 220 deposited (4 chains each, docs/notebook/2026-12-24-bed-preparation.md), an impact
+# about 5; repeats: 20 adds more points per bed and keeps the finished impacts. Run so far on
+# bed.count 4 with repeats 20 (the notebook says why and what it found).
 #   campaign run sweeps/bed_preparation.yaml -j 2
 #   python -m studies.bed_preparation runs/bed_preparation
 # The study compares the methods unpaired (means over beds and points, 95% intervals) and their beds'
