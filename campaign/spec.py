@@ -233,11 +233,14 @@ class Bed(Section):
     preparation: Literal[BED_PREPARATIONS] = Field(
         "drop",
         description="how a base bed is made: drop, its loose packing falls onto the floor and is cooled by the "
-        "drag until at rest (drop_height_diameters, drop_time_factor, cooling_time_s); deposit (a cost cut), "
+        "drag until at rest (drop_height_diameters, drop_time_factor, cooling_time_s); deposit, "
         "the same seeded diameters are placed one at a time by a geometric deposition (each falls at a seeded "
         "x and rolls to its first resting place on two grains below, or the floor), then the binary relaxes "
         "the packing under gravity with the cooling drag and the quiet stage, without a drop "
-        "(drop_height_diameters and drop_time_factor unused). A bed made from a parent bed (wetted, or "
+        "(drop_height_diameters and drop_time_factor unused). Measured on dun2022 beds (docs/notebook, "
+        "bed preparation): deposited beds are looser (porosity +0.017) and 2.5x as rough at the surface, "
+        "their ejecta faster (V_ej +0.03 m/s), at no lower CPU per bed chain; so drop stays the default. "
+        "A bed made from a parent bed (wetted, or "
         "brought to another stiffness) is made from that bed, so it inherits its parent's preparation. "
         "ids leave out drop, the preparation of every bed made before this setting existed; deposit keys "
         "new beds",
