@@ -19,6 +19,11 @@ builds bridges by its own rule, so the mapping differs by model:
 
 The Debian build computes the effective contact angle as 0.5 theta_i theta_j in radians (the upstream
 fix of 2021 is missing), so the angle is corrected on input: theta_in = sqrt(2 theta) rad.
+
+The viscous part of either model is 6 pi eta rEff v / max(minSeparationDistanceRatio, gap/rEff) (normal)
+and a log term of the same ratio (tangential); `liquid.viscosity_scaling` keeps the capillary number when
+the Bond number scales the surface tension, and campaign/lubrication.py checks the time step its
+drag needs when `min_separation_ratio` lets it rise toward contact.
 """
 
 from __future__ import annotations
@@ -47,6 +52,8 @@ class CapillaryBlock:
     contact_angle_input_deg: float
     contact_angle_deg: float
     viscosity_pa_s: float
+    physical_viscosity_pa_s: float
+    viscosity_scaling: str
     min_separation_ratio: float
     max_separation_ratio: float
     liquid_content: float
@@ -123,6 +130,16 @@ def bridge_volume_problems(point: PointLike) -> list[str]:
             f"force: the case would be dry; give 0 or at least {smallest:.2g} for these grains"]
 
 
+def scaled_viscosity_pa_s(liquid: Any, surface_tension_n_m: float) -> float:
+    """The viscosity the deck gets, Pa s: as given, or (viscosity_scaling: with_surface_tension) scaled
+    by the factor the Bond number scaled the surface tension by, which keeps the capillary number
+    Ca = eta v / gamma of the physical liquid: the viscous and capillary forces keep their ratio at
+    every Bond number, instead of a weak bridge with the physical viscosity being a viscous one."""
+    if liquid.viscosity_scaling == "with_surface_tension":
+        return liquid.viscosity_pa_s * surface_tension_n_m / liquid.surface_tension_n_m
+    return liquid.viscosity_pa_s
+
+
 def capillary_block(point: PointLike) -> CapillaryBlock | None:
     """The block for a wet point, or None for a dry one (a dry deck carries no cohesion model)."""
     point = as_point(point)
@@ -154,6 +171,7 @@ def capillary_block(point: PointLike) -> CapillaryBlock | None:
         gamma = liquid.target_bond_number * weight / f_unit
     else:
         gamma = gamma_phys
+    eta = scaled_viscosity_pa_s(liquid, gamma)
     easo_ratio = None
     if model == "easo":
         r1, r2 = dmin / 2, dmax / 2
@@ -165,7 +183,9 @@ def capillary_block(point: PointLike) -> CapillaryBlock | None:
         physical_surface_tension_n_m=gamma_phys,
         contact_angle_input_deg=alpha_in_deg,
         contact_angle_deg=liquid.contact_angle_deg,
-        viscosity_pa_s=liquid.viscosity_pa_s,
+        viscosity_pa_s=eta,
+        physical_viscosity_pa_s=liquid.viscosity_pa_s,
+        viscosity_scaling=liquid.viscosity_scaling,
         min_separation_ratio=liquid.min_separation_ratio,
         max_separation_ratio=1.0 + REACH_MARGIN * max(ratios),
         liquid_content=slc,

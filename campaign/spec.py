@@ -289,7 +289,15 @@ class Liquid(Section):
     )
     surface_tension_n_m: axis(Num, gt=0, le=1.0) = Field(0.025, description="liquid surface tension gamma, N/m")
     contact_angle_deg: axis(Num, ge=0, lt=90) = Field(0.0, description="solid-liquid contact angle, degrees")
-    viscosity_pa_s: axis(Num, ge=0, le=1.0e3) = Field(0.01, description="liquid dynamic viscosity, Pa s")
+    viscosity_pa_s: axis(Num, ge=0, le=1.0e3) = Field(
+        0.01, description="liquid dynamic viscosity, Pa s; 0: bridges without a viscous force (capillary only)"
+    )
+    viscosity_scaling: Literal["none", "with_surface_tension"] = Field(
+        "none",
+        description="none: the viscosity as given; with_surface_tension: the viscosity is scaled by the "
+        "same factor as the surface tension (cohesion: bond_number), so the capillary number eta v / gamma "
+        "of every Bond number is the physical liquid's",
+    )
     density_kg_m3: axis(Num, gt=0, le=25000) = Field(1000.0, description="liquid density, kg/m3")
     cohesion: Literal["physical", "bond_number"] = Field(
         "physical",
@@ -304,14 +312,21 @@ class Liquid(Section):
         description="frozen: each grain keeps its liquid (fix_modify liquidtransfer integrate stop); free: "
         "LIGGGHTS moves liquid when bridges break",
     )
-    min_separation_ratio: axis(Num, gt=1, le=2) = Field(
-        1.01, description="LIGGGHTS minSeparationDistanceRatio: the viscous force is capped below this gap/rEff"
+    min_separation_ratio: axis(Num, ge=0.01, le=2) = Field(
+        1.01,
+        description="LIGGGHTS minSeparationDistanceRatio: the viscous force 6 pi eta rEff v / max(ratio, gap/rEff) "
+        "is capped below this gap/rEff (1.01: about Stokes drag, no lubrication rise; 0.01: lubrication up to "
+        "100x Stokes, whose stiffer drag `campaign validate` checks against the time step)",
     )
 
     @model_validator(mode="after")
     def _bond_target(self) -> Liquid:
         if self.cohesion == "bond_number" and self.target_bond_number is None:
             raise ValueError("liquid.target_bond_number: required when liquid.cohesion is 'bond_number' (a number > 0)")
+        if self.viscosity_scaling == "with_surface_tension" and self.cohesion != "bond_number":
+            raise ValueError("liquid.viscosity_scaling: with_surface_tension scales the viscosity with the surface "
+                             "tension that cohesion: bond_number scales; with cohesion: physical nothing is scaled "
+                             "(allowed: none, or set cohesion: bond_number)")
         return self
 
 
