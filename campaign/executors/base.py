@@ -16,6 +16,7 @@ from ..derive import bed_step_problems, numerics_problems
 from ..errors import SpecError
 from ..integrity import is_done
 from ..liquid import bridge_volume_problems
+from ..lubrication import viscous_timestep_problems
 from ..runs import Run
 
 if TYPE_CHECKING:
@@ -82,16 +83,19 @@ class Executor(Protocol):
 def preflight(plan: Plan) -> None:
     """Every point must be runnable before the first process starts; all reasons at once: each impact's
     numerics (derive.numerics_problems), then each bed deck's step counts (derive.bed_step_problems: a
-    bed point has its own time step, and a bed relaxed from a parent goes through its stiffness stages)."""
+    bed point has its own time step, and a bed relaxed from a parent goes through its stiffness stages), and
+    each wet run's time step against its bridges' viscous drag (lubrication.viscous_timestep_problems)."""
     problems: list[str] = []
     for run in plan.impacts:
-        for line in numerics_problems(run.point) + bridge_volume_problems(run.point):
+        for line in (numerics_problems(run.point) + bridge_volume_problems(run.point)
+                     + viscous_timestep_problems(run.point)):
             if line not in problems:
                 problems.append(line)
     for bed in plan.beds:
         parent = None if bed.parent is None else bed.parent.point
         for line in (bed_step_problems(bed.point, relaxed=bed.parent is not None, parent_point=parent)
-                     + bridge_volume_problems(bed.point)):
+                     + bridge_volume_problems(bed.point)
+                     + viscous_timestep_problems(bed.point, relaxed=bed.parent is not None)):
             if line not in problems:
                 problems.append(line)
     if problems:
