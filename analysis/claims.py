@@ -52,6 +52,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pandas as pd
 
+from .lack_of_fit import lack_of_fit
 from .stats import detectable_factor, t_quantile
 from .tables import NOT_CASE_COLUMNS, SETTING_PREFIXES
 
@@ -618,6 +619,43 @@ def _linearity_claim(wet: bool, linear: bool):
     return check
 
 
+def _deciding_level(fit, margin: float) -> int:
+    """The V_in level whose departure decides: the one shown furthest beyond the margin where one is,
+    else the one whose interval reaches furthest from zero (all within the margin iff it is)."""
+    reach = np.abs(fit.share) + t_quantile(1 - 0.025 / fit.levels.size, fit.df) * fit.se
+    inner = np.abs(fit.share) - (reach - np.abs(fit.share))
+    return int(np.argmax(inner)) if (inner > margin).any() else int(np.argmax(reach))
+
+
+def _wet_lack_of_fit(runs: pd.DataFrame):
+    """Wet N_ej(V_in) against its straight line: the largest departure of a V_in mean from the line, as
+    a share of the rise (analysis/lack_of_fit.py), its interval Bonferroni-widened over the levels (any
+    one of K shown beyond the margin is K tests). Beyond +-LINEAR_MARGIN at some V_in: nonlinear, as the
+    paper says; every level within it: linear; else undecided. A threshold or kink counts, not only a
+    bend; the Hotelling p-value of all departures at once is in the note."""
+    sub = _wettest(runs)
+    if sub is None:
+        return None, NOT_TESTABLE, "no wet runs"
+    if why := _missing(sub, "n_ej"):
+        return None, NOT_TESTABLE, why
+    fit = lack_of_fit(sub.incident_velocity.to_numpy(float), pd.to_numeric(sub.n_ej, errors="coerce").to_numpy(float),
+                      points_of(sub))
+    if fit is None:
+        return None, NOT_TESTABLE, "fewer than three V_in levels or three impact points with a value at each"
+    k = _deciding_level(fit, LINEAR_MARGIN)
+    half = t_quantile(1 - 0.025 / fit.levels.size, fit.df) * fit.se[k]
+    on_points = fit.points if points_of(sub) is not None else None
+    est = Estimate(float(fit.share[k]), float(fit.share[k] - half), float(fit.share[k] + half), fit.n, on_points,
+                   float(fit.se[k]), fit.df)
+    verdict, why = verdict_band(est, -LINEAR_MARGIN, LINEAR_MARGIN, "linear", "off the line")
+    if verdict in (REPRODUCED, CONTRADICTED):
+        verdict = CONTRADICTED if verdict == REPRODUCED else REPRODUCED
+    if verdict != NOT_TESTABLE:
+        why += (f" (departure at V_in = {fit.levels[k]:g} m/s, the interval Bonferroni over {fit.levels.size} levels; lack-of-fit "
+                f"Hotelling p = {fit.p_value:.3g})")
+    return judged(est, (-LINEAR_MARGIN, LINEAR_MARGIN), (verdict, why))
+
+
 CLAIMS: list[Claim] = [
     Claim("e_r_dry_range", "3.3", "the incident grain's restitution coefficient is 0.5-0.6 on a dry bed",
           "e_r", "mean of dry impacts, all V_in", "0.5-0.6", _range_claim("e_r", 0.5, 0.6)),
@@ -654,6 +692,10 @@ CLAIMS: list[Claim] = [
     Claim("n_ej_wet_nonlinear_margin", "3.3, 4", "wet, N_ej against V_in shows nonlinear characteristics",
           "n_ej", "curvature's share of the rise of N_ej over the V_in range at the wettest w", f"beyond +-{LINEAR_MARGIN:g}",
           _linearity_claim(True, False)),
+    Claim("n_ej_wet_nonlinear_lack_of_fit", "3.3, 4", "wet, N_ej against V_in shows nonlinear characteristics",
+          "n_ej", "largest departure of a V_in mean of N_ej from the straight line through the means, over the "
+          "line's rise, at the wettest w (lack of fit; a threshold or kink counts)", f"beyond +-{LINEAR_MARGIN:g}",
+          _wet_lack_of_fit),
     Claim("p_low_v_rises_with_w", "3.2", "at low V_in moisture intensifies the energy dissipation (P rises)",
           "energy_ratio", "paired difference of P, wettest w minus dry, two lowest V_in", "> 0",
           _paired_claim("energy_ratio", +1, speeds="low")),
