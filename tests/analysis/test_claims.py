@@ -484,3 +484,38 @@ def test_a_dry_partner_that_no_shared_axis_tells_apart_is_left_unpaired():
     runs.loc[runs.moisture > 0, "impact.angle_deg"] = 45.0  # wet at an angle no dry run has
     with pytest.warns(RuntimeWarning, match="ambiguous"):
         assert len(paired_differences(runs, "n_ej", 0.03)) == 0
+
+
+def test_wet_nonlinearity_by_lack_of_fit_three_ways_and_a_threshold_counts():
+    """A threshold (nothing ejected below 4 m/s, then a steady rise) is nonlinear though its best
+    quadratic is nearly straight at the ends; a line is shown linear; four noisy points decide nothing."""
+    def wet(runs):
+        both = pd.concat([runs.assign(moisture=0.0), runs.assign(moisture=0.03)])
+        row = claims_table(both).set_index("id").loc["n_ej_wet_nonlinear_lack_of_fit"]
+        return row.verdict, row
+
+    threshold = _n_ej_runs(lambda v: 4.0 * max(v - 4.0, 0.0), 0.5)
+    verdict, row = wet(threshold)
+    assert verdict == REPRODUCED and (row.ci95_low > LINEAR_MARGIN or row.ci95_high < -LINEAR_MARGIN)
+    assert "Hotelling p" in row.why and row.n_points == 10
+    assert wet(_n_ej_runs(lambda v: 3.0 * v, 0.5))[0] == CONTRADICTED
+    assert wet(_n_ej_runs(lambda v: 3.0 * v + 0.1 * v * v, 6.0, points=4))[0] == NOT_SHOWN
+    assert wet(_n_ej_runs(lambda v: 3.0 * v, 0.5).query("incident_velocity < 3"))[0] == NOT_TESTABLE
+
+
+def test_lack_of_fit_departures_are_shares_of_the_rise_and_its_test_sees_them():
+    from analysis.lack_of_fit import lack_of_fit
+
+    x = np.repeat([1.0, 5.0, 7.0], 6)
+    points = np.tile(np.arange(6), 3)
+    bump = np.where(x == 5.0, 3.0, 0.0)  # the middle level 3 above an otherwise straight 2 x
+    offsets = np.random.default_rng(4).normal(0, 0.1, 18)
+    fit = lack_of_fit(x, 2 * x + bump + offsets, points)
+    line = lack_of_fit(x, 2 * x + offsets, points)
+    # the line through (1, 2), (5, 13), (7, 14) and its departures, by hand
+    design = np.column_stack([np.ones(3), [1.0, 5.0, 7.0]])
+    means = np.array([2.0, 13.0, 14.0])
+    coef = np.linalg.lstsq(design, means, rcond=None)[0]
+    assert fit.share == pytest.approx((means - design @ coef) / (coef[1] * 6), abs=0.03)
+    assert fit.p_value < 0.01 < line.p_value and np.abs(line.share).max() < 0.05
+    assert lack_of_fit(x[x < 6], (2 * x)[x < 6], points[x < 6]) is None
