@@ -94,10 +94,29 @@ CAPTIONS: dict[str, str] = {
         "panel per moisture w, with the maximum-likelihood log-normal fit (scipy.stats.lognorm, "
         "location 0); the legend gives its shape &sigma; (standard deviation of ln v) and median."
     ),
+    FIGURE_FILES["separated_bridges"]: (
+        "Companion of Figure 6. Of the same pairs, the liquid bridges that pull between grains that do not "
+        "touch (overlap &delta; &lt; 0 and f<sub>n</sub> &lt; 0): a pull across a gap is a bridge's, never a "
+        "contact's, so this is the bridge network the paper's tension chains stand for."
+    ),
+    FIGURE_FILES["escape_filter"]: (
+        "Why the wet V<sub>ej</sub> is what it is. The dry ejection speeds (all V<sub>in</sub>), with the "
+        "escape speeds &radic;(2kW/m) of a mean grain held by k = 1 and 2 bridges (W: the work to pull one "
+        "mean pair's bridge to its rupture distance under the run's own force law), the share of the dry "
+        "ejecta faster than each and the mean of &radic;(v<sup>2</sup> &minus; v<sub>k</sub><sup>2</sup>) "
+        "over them (the V<sub>ej</sub> the filter predicts), against the wet V<sub>ej</sub> measured; one "
+        "panel per wet regime."
+    ),
+    FIGURE_FILES["bridge_ruptures"]: (
+        "When each ejected grain's last liquid bridge broke (the first motion sample after the last one with "
+        "a grain within the pair's rupture distance), after its impact, against when it cleared h<sub>ej</sub>; "
+        "one panel per wet regime, all V<sub>in</sub> pooled. figures/bridge_ruptures.csv holds the times."
+    ),
 }
 
-_ORDER = ["grains_speed", "contact_forces", "force_chains", "energy_ratio", "e_r", "v_ej", "n_ej", "ejecta_hist"]
-_IMPACT_FIGURES = {FIGURE_FILES[k] for k in ("grains_speed", "contact_forces", "force_chains")}
+_ORDER = ["grains_speed", "contact_forces", "force_chains", "separated_bridges", "energy_ratio", "e_r", "v_ej",
+          "n_ej", "ejecta_hist", "escape_filter", "bridge_ruptures"]
+_IMPACT_FIGURES = {FIGURE_FILES[k] for k in ("grains_speed", "contact_forces", "force_chains", "separated_bridges")}
 _VERDICT_CLASS = {REPRODUCED: "ok", CONTRADICTED: "no", NOT_SHOWN: "open", NOT_REPRODUCED: "no", NOT_TESTABLE: "na"}
 #: Columns of the beds table the report shows, with their headers.
 _BED_COLUMNS = {"bed_id": "bed", "moisture": "w (kg/kg)", "youngs_modulus_pa": "E (Pa)",

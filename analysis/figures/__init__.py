@@ -6,6 +6,10 @@
   compression / tension chains, each drawable into a given Axes
 * :mod:`.selection` -- which run(s) Figures 4-6 show: one panel per moisture level at V_in = 5 m/s,
   all of one repeat, each 10 ms after its own impact
+* :mod:`.bridges`   -- a Figure 6 companion: the bridges pulling between grains that do not touch
+* :mod:`.escape`    -- the escape filter: dry ejection speeds against the wet V_ej, with the escape
+  speeds of one and two bridges
+* :mod:`.ruptures`  -- when each ejected grain's last bridge broke, against when it cleared h_ej
 * :mod:`.style`     -- rc style, resolution, colours, save helpers
 
 :func:`draw_all` writes all of them into ``<workspace>/figures/`` and records in
@@ -27,7 +31,9 @@ import pandas as pd
 from ..contacts import PAIR_KEYWORDS, contact_frame
 from ..files import FIGURES, TABLES, atomic_write_json
 from ..tables import read_table
-from . import style
+from . import bridges, style  # noqa: F401  (bridges registers the separated_bridges kind of plot_scenes)
+from .escape import fig_escape_filter
+from .ruptures import fig_bridge_ruptures
 from .selection import SPLASH_VIEW_DELAY_S, V_TARGET_M_S, Panel, choose_run, select_panels, view_time
 from .snapshot import (
     ColourScale,
@@ -106,6 +112,9 @@ FIGURE_FILES: dict[str, str] = {
     "v_ej": "fig09_ejection_speed.png",
     "n_ej": "fig10_ejected_number.png",
     "ejecta_hist": "fig_ejecta_speed_hist.png",
+    "separated_bridges": "fig06_separated_bridges.png",
+    "escape_filter": "fig_escape_filter.png",
+    "bridge_ruptures": "fig_bridge_ruptures.png",
 }
 
 META_FILE = "figures.json"
@@ -117,7 +126,9 @@ Read by analysis.report for the captions."""
 
 _SUMMARY_FIGURES = (("energy_ratio", fig07_energy_ratio), ("e_r", fig08_restitution),
                     ("v_ej", fig09_ejection_speed), ("n_ej", fig10_ejected_number))
-_IMPACT_KINDS = ("grains_speed", "contact_forces", "force_chains")
+_IMPACT_KINDS = ("grains_speed", "contact_forces", "force_chains", "separated_bridges")
+_PAIR_KINDS = ("contact_forces", "force_chains", "separated_bridges")
+"""The impact figures drawn from the pair dump."""
 
 
 class _Package(types.ModuleType):
@@ -147,6 +158,18 @@ def _draw_summary_figures(out: Path, runs, cases, ejecta, skipped: dict[str, str
     else:
         skipped[FIGURE_FILES["ejecta_hist"]] = "no ejecta or runs table in tables/"
     return written
+
+
+def _draw_diagnostics(workspace: Path, out: Path, runs, ejecta, skipped: dict[str, str]) -> list[Path]:
+    """The figures that explain a wet verdict (the escape filter, the bridge-rupture times), where the
+    campaign has wet runs with a capillary block."""
+    wet = runs is not None and "capillary.bridge_volume_mean_m3" in runs.columns and (runs.moisture > 0).any()
+    if not wet or ejecta is None or ejecta.empty:
+        for key in ("escape_filter", "bridge_ruptures"):
+            skipped[FIGURE_FILES[key]] = "no wet runs or no ejecta in tables/"
+        return []
+    return [fig_escape_filter(runs, ejecta, out / FIGURE_FILES["escape_filter"]),
+            fig_bridge_ruptures(workspace, runs, ejecta, out / FIGURE_FILES["bridge_ruptures"])]
 
 
 # --------------------------------------------------------------------------- Figures 4-6
@@ -208,12 +231,12 @@ def _draw_impact_figures(out: Path, panels: list[Panel], time_s: float | None, m
     paired = [(sc, view, c) for sc, (_, view, c) in zip(scenes, loaded) if c is not None]
     if paired:
         pair_scenes = [run_scene(view, sc.window, c, sc.title, sc.name) for sc, view, c in paired]
-        for kind in ("contact_forces", "force_chains"):
+        for kind in _PAIR_KINDS:
             written.append(plot_scenes(kind, pair_scenes, out / FIGURE_FILES[kind], title=title))
             meta["figures"][FIGURE_FILES[kind]] = [view.run_dir.name for _, view, _ in paired]
     else:
         reason = "; ".join(f"run {p.run_id} has no dump.pairs (contact forces)" for p in panels)
-        meta["skipped"].update({FIGURE_FILES[k]: reason for k in ("contact_forces", "force_chains")})
+        meta["skipped"].update({FIGURE_FILES[k]: reason for k in _PAIR_KINDS})
     meta["panels"] = [_panel_meta(p, view, w, c) for (p, view, c), w in zip(loaded, windows)]
     meta["run"] = meta["panels"][-1]
     return written
@@ -255,6 +278,7 @@ def draw_all(workspace: Path, case_run_id: str | None = None, time_s: float | No
     panels = select_panels(workspace, runs, case_run_id, time_s, delay_s=delay_s)  # a wrong id fails first
     meta: dict[str, Any] = {"skipped": {}}
     written = _draw_summary_figures(out, runs, cases, ejecta, meta["skipped"])
+    written += _draw_diagnostics(workspace, out, runs, ejecta, meta["skipped"])
     if panels:
         meta["selection"] = _selection_meta(panels, runs, case_run_id, time_s, delay_s)
         written += _draw_impact_figures(out, panels, time_s, meta)

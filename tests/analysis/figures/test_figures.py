@@ -392,7 +392,8 @@ def test_draw_all(tmp_path, fast):
     ws = make_workspace(tmp_path)
     paths = F.draw_all(ws)
     names = sorted(p.name for p in paths)
-    assert names == sorted(F.FIGURE_FILES.values())
+    diagnostics = {F.FIGURE_FILES[k] for k in ("escape_filter", "bridge_ruptures")}  # need a capillary block
+    assert names == sorted(set(F.FIGURE_FILES.values()) - diagnostics)
     for p in paths:
         assert p.parent == ws / "figures"
         assert_png(p)
@@ -400,7 +401,7 @@ def test_draw_all(tmp_path, fast):
     # default run: V_in closest to 5 m/s, highest moisture, last snapshot
     assert meta["run"]["run_id"] == "r5_0.03_0"
     assert meta["run"]["time_s"] == pytest.approx(0.01)
-    assert meta["skipped"] == {}
+    assert meta["skipped"] == dict.fromkeys(diagnostics, "no wet runs or no ejecta in tables/")
     runs = pd.read_parquet(ws / "tables" / "runs.parquet")
     assert F.choose_run(ws, runs, "r5_0_0") == ws / "cases" / "r5_0_0"  # a run id
     assert F.choose_run(ws, runs, "c5_0.03") == ws / "cases" / "r5_0.03_0"  # a case id: first repeat with a dump

@@ -1,0 +1,75 @@
+"""When each ejected grain's last liquid bridge broke, from the dumps an impact already writes.
+
+A bridge lives while the gap between two grains is below its rupture distance S_c (both LIGGGHTS models
+break it there, campaign/liquid.py). The pair dumps come every 25 ms, too seldom to see a bridge break,
+so the times are read from positions: the motion dump (every moving grain, every 0.1 ms) gives the
+ejected grain and its moving neighbours, the latest full snapshot (every 5 ms) those at rest. A grain's
+last bridge broke at the first motion sample after the last one at which some grain lay within S_c of
+it. S_c of a pair is the mean pair's (the run's capillary block, `rupture_distance_mean_m`) scaled as
+the cube root of the pair's volume (R1^3 + R2^3), exact for the paper's and the moisture mapping's
+volumes and washino's, within a few % for easo's (liquid.py). Times in s after launch, lengths in m.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from .observables.context import ImpactContext
+from .plane import to_plane
+
+COLUMNS = ["id", "rupture_time_s", "bridged_at_end"]
+
+
+def pair_rupture_distance_m(sc_mean_m: float, r_mean_m: float, r1: np.ndarray | float, r2: np.ndarray | float):
+    """S_c of pairs of radii r1, r2 from the mean pair's, as the cube root of R1^3 + R2^3."""
+    return sc_mean_m * np.cbrt((np.asarray(r1) ** 3 + np.asarray(r2) ** 3) / (2.0 * r_mean_m**3))
+
+
+def bridged(x: float, z: float, r: float, others: pd.DataFrame, length_m: float, sc_mean_m: float,
+            r_mean_m: float) -> bool:
+    """Whether a grain at (x, z) of radius r lies within S_c of any of `others` (x periodic over length_m)."""
+    dx = np.mod(others.x.to_numpy() - x + length_m / 2.0, length_m) - length_m / 2.0
+    gap = np.hypot(dx, others.z.to_numpy() - z) - r - others.radius.to_numpy()
+    near = gap > -0.5 * r  # leave out the grain itself (its own row, gap = -2 r)
+    sc = pair_rupture_distance_m(sc_mean_m, r_mean_m, r, others.radius.to_numpy())
+    return bool(np.any(near & (gap < sc)))
+
+
+def _frames_at(full: list[tuple[float, pd.DataFrame]], motion: pd.DataFrame, t: float) -> pd.DataFrame:
+    """Every grain's place at motion time t: the latest full snapshot, moved to where the motion dump has it."""
+    base = next((f for ft, f in reversed(full) if ft <= t + 1e-12), full[0][1])
+    moving = motion[np.isclose(motion.time.to_numpy(), t)].set_index("id")[["x", "z", "radius"]]
+    rest = base.set_index("id")[["x", "z", "radius"]]
+    return pd.concat([rest.drop(index=rest.index.intersection(moving.index)), moving])
+
+
+def rupture_times(ctx: ImpactContext, ids) -> pd.DataFrame:
+    """For each grain id in `ids` (the run's ejected grains): when its last bridge broke (NaN when no
+    motion sample saw it bridged) and whether it was still bridged at its last motion sample."""
+    block = ctx.statepoint.get("capillary") or {}
+    sc_mean = block.get("rupture_distance_mean_m")
+    ids = [int(i) for i in ids]
+    if sc_mean is None or not ids:
+        return pd.DataFrame(columns=COLUMNS)
+    r_mean = ctx.diameter_m / 2.0
+    full = [(s.timestep * ctx.dt_s, to_plane(s.atoms, ctx.geometry)) for s in ctx.full]
+    motion = ctx.motion
+    samples: dict[int, list[tuple[float, bool]]] = {i: [] for i in ids}
+    for t, rows in motion[motion.id.isin(ids)].groupby("time", sort=True):
+        everyone = _frames_at(full, motion, float(t))
+        for row in rows.itertuples():
+            held = bridged(row.x, row.z, row.radius, everyone, ctx.length_m, sc_mean, r_mean)
+            samples[int(row.id)].append((float(t), held))
+    return pd.DataFrame([{"id": i, **_last_rupture(samples[i])} for i in ids], columns=COLUMNS)
+
+
+def _last_rupture(samples: list[tuple[float, bool]]) -> dict:
+    """From one grain's (time, bridged) samples in time order: the first sample after its last bridged one."""
+    held = [k for k, (_, h) in enumerate(samples) if h]
+    at_end = bool(samples and samples[-1][1])
+    if not held or at_end:
+        return {"rupture_time_s": math.nan, "bridged_at_end": at_end}
+    return {"rupture_time_s": samples[held[-1] + 1][0], "bridged_at_end": False}
