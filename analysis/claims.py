@@ -568,14 +568,22 @@ def _wettest(runs: pd.DataFrame) -> pd.DataFrame | None:
     return runs[np.isclose(runs.moisture, max(w))] if [x for x in w if x > 0] else None
 
 
-def _wet_nonlinear(runs: pd.DataFrame):
+def _wet_n_ej(runs: pd.DataFrame) -> tuple[tuple[pd.DataFrame, np.ndarray, np.ndarray] | None, str]:
+    """((the wettest w's runs, their V_in, their N_ej), "") or (None, why there are none)."""
     sub = _wettest(runs)
     if sub is None:
-        return None, NOT_TESTABLE, "no wet runs"
+        return None, "no wet runs"
     if why := _missing(sub, "n_ej"):
+        return None, why
+    return (sub, sub.incident_velocity.to_numpy(float), pd.to_numeric(sub.n_ej, errors="coerce").to_numpy(float)), ""
+
+
+def _wet_nonlinear(runs: pd.DataFrame):
+    found, why = _wet_n_ej(runs)
+    if found is None:
         return None, NOT_TESTABLE, why
-    est = polyfit_estimate(sub.incident_velocity.to_numpy(float), pd.to_numeric(sub.n_ej, errors="coerce").to_numpy(float),
-                           2, 2, points_of(sub))
+    sub, x, y = found
+    est = polyfit_estimate(x, y, 2, 2, points_of(sub))
     if not est.estimable:
         return est, NOT_TESTABLE, too_few(est)
     if est.low > 0 or est.high < 0:
@@ -633,13 +641,11 @@ def _wet_lack_of_fit(runs: pd.DataFrame):
     one of K shown beyond the margin is K tests). Beyond +-LINEAR_MARGIN at some V_in: nonlinear, as the
     paper says; every level within it: linear; else undecided. A threshold or kink counts, not only a
     bend; the Hotelling p-value of all departures at once is in the note."""
-    sub = _wettest(runs)
-    if sub is None:
-        return None, NOT_TESTABLE, "no wet runs"
-    if why := _missing(sub, "n_ej"):
+    found, why = _wet_n_ej(runs)
+    if found is None:
         return None, NOT_TESTABLE, why
-    fit = lack_of_fit(sub.incident_velocity.to_numpy(float), pd.to_numeric(sub.n_ej, errors="coerce").to_numpy(float),
-                      points_of(sub))
+    sub, x, y = found
+    fit = lack_of_fit(x, y, points_of(sub))
     if fit is None:
         return None, NOT_TESTABLE, "fewer than three V_in levels or three impact points with a value at each"
     k = _deciding_level(fit, LINEAR_MARGIN)
