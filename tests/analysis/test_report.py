@@ -66,11 +66,13 @@ def test_report_full_workspace(tmp_path, fast):
     # the campaign name, escaped
     assert "synthetic &lt;test&gt; campaign" in text and "synthetic <test> campaign" in p.h1
     # every figure, referenced relatively, and the file exists
-    assert sorted(p.imgs) == sorted(f"figures/{n}" for n in F.FIGURE_FILES.values())
+    # every figure but the wet diagnostics, which need a capillary block the synthetic tables lack
+    diagnostics = {F.FIGURE_FILES[k] for k in ("escape_filter", "bridge_ruptures")}
+    assert sorted(p.imgs) == sorted(f"figures/{n}" for n in set(F.FIGURE_FILES.values()) - diagnostics)
     for src in p.imgs:
         assert not src.startswith(("/", "file:", "http")) and (ws / src).exists()
     # captions
-    assert text.count("<figcaption>") == len(F.FIGURE_FILES)
+    assert text.count("<figcaption>") == len(F.FIGURE_FILES) - len(diagnostics)
     assert "run <code>r5_0.03_0</code>" in text  # the run of Figures 4-6
     # the summary table: one row per case, units in the headers, rounded numbers
     summary = pd.read_parquet(ws / "tables" / "summary.parquet")
