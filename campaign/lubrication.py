@@ -80,5 +80,5 @@ def viscous_timestep_problems(point: PointLike, relaxed: bool = False) -> list[s
     return [f"liquid.min_separation_ratio: {s:g} makes the bridge drag of the smallest pair ({dmin:.3g} m grains, "
             f"eta = {eta:.3g} Pa s) a dashpot that needs a time step <= {needed:.3g} s (c dt / m <= "
             f"{VISCOUS_STEP_LIMIT:g}); the run's step is {dt:.3g} s, at which the drag reverses the grains' "
-            f"relative velocity each step: {raise_to}lower the time step by {needed / dt:.3g}x "
+            f"relative velocity each step: {raise_to}lower the time step to {needed / dt:.3g} of it "
             "(numerics.timestep_fraction, or the bed's settle/relax fraction)"]
