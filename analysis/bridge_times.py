@@ -3,11 +3,12 @@
 A bridge lives while the gap between two grains is below its rupture distance S_c (both LIGGGHTS models
 break it there, campaign/liquid.py). The pair dumps come every 25 ms, too seldom to see a bridge break,
 so the times are read from positions: the motion dump (every moving grain, every 0.1 ms) gives the
-ejected grain and its moving neighbours, the latest full snapshot (every 5 ms) those at rest. A grain's
-last bridge broke at the first motion sample after the last one at which some grain lay within S_c of
-it. S_c of a pair is the mean pair's (the run's capillary block, `rupture_distance_mean_m`) scaled as
-the cube root of the pair's volume (R1^3 + R2^3), exact for the paper's and the moisture mapping's
-volumes and washino's, within a few % for easo's (liquid.py). Times in s after launch, lengths in m.
+ejected grain and its moving neighbours, the latest full snapshot (every 5 ms) those at rest. An ejected
+grain starts in the bed, held by its neighbours' bridges; the last of them broke at its first motion
+sample free of every bridge. A grain that lands forms new bridges: those are not its launch's. S_c of a
+pair is the mean pair's (the run's capillary block, `rupture_distance_mean_m`) scaled as the cube root
+of the pair's volume (R1^3 + R2^3), exact for the paper's and the moisture mapping's volumes and
+washino's, within a few % for easo's (liquid.py). Times in s after launch, lengths in m.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ import pandas as pd
 from .observables.context import ImpactContext
 from .plane import to_plane
 
-COLUMNS = ["id", "rupture_time_s", "bridged_at_end"]
+COLUMNS = ["id", "rupture_time_s", "never_free"]
 
 
 def pair_rupture_distance_m(sc_mean_m: float, r_mean_m: float, r1: np.ndarray | float, r2: np.ndarray | float):
@@ -47,8 +48,8 @@ def _frames_at(full: list[tuple[float, pd.DataFrame]], motion: pd.DataFrame, t: 
 
 
 def rupture_times(ctx: ImpactContext, ids) -> pd.DataFrame:
-    """For each grain id in `ids` (the run's ejected grains): when its last bridge broke (NaN when no
-    motion sample saw it bridged) and whether it was still bridged at its last motion sample."""
+    """For each grain id in `ids` (the run's ejected grains): when its last bed bridge broke (its first
+    motion sample free of every bridge) and whether it never was free (a cluster that flew together)."""
     block = ctx.statepoint.get("capillary") or {}
     sc_mean = block.get("rupture_distance_mean_m")
     ids = [int(i) for i in ids]
@@ -67,9 +68,9 @@ def rupture_times(ctx: ImpactContext, ids) -> pd.DataFrame:
 
 
 def _last_rupture(samples: list[tuple[float, bool]]) -> dict:
-    """From one grain's (time, bridged) samples in time order: the first sample after its last bridged one."""
-    held = [k for k, (_, h) in enumerate(samples) if h]
-    at_end = bool(samples and samples[-1][1])
-    if not held or at_end:
-        return {"rupture_time_s": math.nan, "bridged_at_end": at_end}
-    return {"rupture_time_s": samples[held[-1] + 1][0], "bridged_at_end": False}
+    """From one grain's (time, bridged) samples in time order: the first sample free of every bridge
+    (its last bed bridge broke there; bridges it forms after landing are later ones), NaN if it never was."""
+    free = [t for t, held in samples if not held]
+    if not free:
+        return {"rupture_time_s": math.nan, "never_free": bool(samples)}
+    return {"rupture_time_s": free[0], "never_free": False}

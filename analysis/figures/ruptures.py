@@ -24,7 +24,7 @@ from .style import SERIES_COLOURS, message_axes, new_figure, save, styled
 log = logging.getLogger(__name__)
 
 RUPTURE_TABLE = "bridge_ruptures.csv"
-"""Per ejected grain of every wet run: run_id, id, rupture_time_s, bridged_at_end, ejection_time_s,
+"""Per ejected grain of every wet run: run_id, id, rupture_time_s, never_free, ejection_time_s,
 impact_time_s (s after launch)."""
 
 
@@ -50,10 +50,10 @@ def _draw_panel(ax, table: pd.DataFrame, regime: dict) -> None:
     ejected = (table.ejection_time_s - table.impact_time_s).to_numpy(float) * 1e3
     top = np.nanmax(np.concatenate([rupture, ejected, [1.0]]))
     bins = np.linspace(0, top * 1.02, 30)
-    held = int(table.bridged_at_end.sum())
+    held = int(table.never_free.sum())
     ax.hist(ejected[np.isfinite(ejected)], bins=bins, color="#bbbbbb", label=f"cleared h_ej (n = {len(table)})")
     ax.hist(rupture[np.isfinite(rupture)], bins=bins, histtype="step", lw=2.0, color=SERIES_COLOURS[2],
-            label=f"last bridge broke (n = {int(np.isfinite(rupture).sum())}; still held at the last sample: {held})")
+            label=f"last bed bridge broke (n = {int(np.isfinite(rupture).sum())}; never free of bridges: {held})")
     before = np.isfinite(rupture) & (rupture <= ejected)
     ax.set_title(f"{regime_label(regime)}: {int(before.sum())} of {len(table)} ejecta free of bridges by h_ej", fontsize=9)
     ax.set_ylabel("ejected grains")

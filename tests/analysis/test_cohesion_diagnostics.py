@@ -58,12 +58,12 @@ def test_a_bridge_lives_within_the_pairs_rupture_distance_across_the_periodic_ed
     assert not bridged(R, 0.0, R, itself, length, s_c, R)
 
 
-def test_the_last_bridge_breaks_at_the_sample_after_the_last_bridged_one():
-    samples = [(0.0, True), (1.0, True), (2.0, False), (3.0, True), (4.0, False), (5.0, False)]
-    assert _last_rupture(samples) == {"rupture_time_s": 4.0, "bridged_at_end": False}
-    held = _last_rupture([(0.0, True), (1.0, True)])
-    assert held["bridged_at_end"] and math.isnan(held["rupture_time_s"])
-    assert math.isnan(_last_rupture([(0.0, False)])["rupture_time_s"])
+def test_the_last_bed_bridge_breaks_at_the_first_sample_free_of_bridges():
+    samples = [(0.0, True), (1.0, True), (2.0, False), (3.0, True), (4.0, False)]  # lands at 3: a new bridge
+    assert _last_rupture(samples) == {"rupture_time_s": 2.0, "never_free": False}
+    cluster = _last_rupture([(0.0, True), (1.0, True)])
+    assert cluster["never_free"] and math.isnan(cluster["rupture_time_s"])
+    assert _last_rupture([(0.5, False)])["rupture_time_s"] == 0.5
 
 
 def test_only_a_pull_across_a_gap_is_a_separated_bridge(tmp_path):
