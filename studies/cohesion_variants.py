@@ -22,6 +22,8 @@ import numpy as np
 import pandas as pd
 
 from analysis.claims import VERDICTS, claims_table
+from analysis.figures.escape import ejected_speeds, regime_filter
+from analysis.figures.escape import regimes as escape_regimes
 from analysis.files import TABLES
 from analysis.tables import read_table
 from studies import emit
@@ -73,6 +75,25 @@ def regime_text(label: str, runs: pd.DataFrame) -> list[str]:
     return lines + [""]
 
 
+def escape_text(runs: pd.DataFrame, ejecta: pd.DataFrame | None) -> list[str]:
+    """The escape filter's numbers per wet regime: the bridge work, the escape speeds of 1 and 2 bridges,
+    the share of the dry ejecta above each and the V_ej left, against the wet ejecta's mean speed."""
+    if ejecta is None or ejecta.empty:
+        return []
+    dry = ejected_speeds(ejecta, runs.run_id[runs.moisture == 0])
+    lines = ["| regime | W (J) | v_1, v_2 (m/s) | dry pass 1, 2 | predicted V_ej 1, 2 (m/s) | wet V_ej (m/s), n | wet/dry N |",
+             "|---|---|---|---|---|---|---|"]
+    for regime, group in escape_regimes(runs):
+        wet = ejected_speeds(ejecta, group.run_id)
+        f1, f2 = (result := regime_filter(group, regime, dry))["filters"]
+        measured = f"{wet.mean():.3g}, {wet.size}" if wet.size else "none, 0"
+        lines.append(f"| Bo = {regime.get('capillary.bond_number', math.nan):.3g} | {result['work_j']:.3g} | "
+                     f"{f1.escape_speed_m_s:.3g}, {f2.escape_speed_m_s:.3g} | {f1.passing_fraction:.2f}, "
+                     f"{f2.passing_fraction:.2f} | {f1.mean_speed_m_s:.3g}, {f2.mean_speed_m_s:.3g} | {measured} | "
+                     f"{wet.size}/{dry.size} |")
+    return lines + [f"(dry: {dry.size} ejected grains, mean {dry.mean():.3g} m/s)" if dry.size else "", ""]
+
+
 def workspace_text(workspace: Path) -> list[str]:
     runs = read_table(workspace / TABLES, "runs")
     lines = [f"### {workspace.name}", ""]
@@ -80,6 +101,7 @@ def workspace_text(workspace: Path) -> list[str]:
         return lines + ["no tables/runs", ""]
     lines += ["| runs | n | CPU s |", "|---|---|---|"]
     lines += [f"| {k} | {n} | {s:.0f} |" for k, (n, s) in costs(workspace).items()] + [""]
+    lines += escape_text(runs, read_table(workspace / TABLES, "ejecta"))
     for label, sub in regimes(runs):
         lines += regime_text(label, sub)
     return lines

@@ -25,7 +25,7 @@ BRIDGES = (1, 2)
 """The numbers of bridges whose escape speed the figure marks."""
 
 
-def _ejected_speeds(ejecta: pd.DataFrame, run_ids) -> np.ndarray:
+def ejected_speeds(ejecta: pd.DataFrame, run_ids) -> np.ndarray:
     rows = ejecta[ejecta.run_id.isin(set(run_ids)) & ejecta.ejected.astype(bool)]
     return pd.to_numeric(rows.ejection_speed_m_s, errors="coerce").dropna().to_numpy(float)
 
@@ -85,7 +85,7 @@ def fig_escape_filter(runs: pd.DataFrame | None, ejecta: pd.DataFrame | None, ou
     """The figure (module docstring); a message panel when the campaign has no dry ejecta or no wet runs."""
     found = [] if runs is None or ejecta is None or ejecta.empty else regimes(runs)
     dry_ids = [] if runs is None else runs.run_id[pd.to_numeric(runs.moisture, errors="coerce") == 0]
-    dry = np.array([]) if ejecta is None or ejecta.empty else _ejected_speeds(ejecta, dry_ids)
+    dry = np.array([]) if ejecta is None or ejecta.empty else ejected_speeds(ejecta, dry_ids)
     with styled():
         fig = new_figure((7.5, 2.8 * max(len(found), 1) + 0.6))
         axes = fig.subplots(max(len(found), 1), 1, squeeze=False, sharex=True).ravel()
@@ -94,6 +94,6 @@ def fig_escape_filter(runs: pd.DataFrame | None, ejecta: pd.DataFrame | None, ou
             message_axes(axes[0], "needs dry ejecta and wet runs with a capillary block")
             return save(fig, out_path)
         for ax, (regime, group) in zip(axes, found):
-            _draw_panel(ax, dry, _ejected_speeds(ejecta, group.run_id), regime, regime_filter(group, regime, dry))
+            _draw_panel(ax, dry, ejected_speeds(ejecta, group.run_id), regime, regime_filter(group, regime, dry))
         axes[-1].set_xlabel("speed as the grain cleared h_ej  (m/s)")
         return save(fig, out_path)
