@@ -85,7 +85,8 @@ def escape_text(runs: pd.DataFrame, ejecta: pd.DataFrame | None) -> list[str]:
              "|---|---|---|---|---|---|---|"]
     for regime, group in escape_regimes(runs):
         wet = ejected_speeds(ejecta, group.run_id)
-        f1, f2 = (result := regime_filter(group, regime, dry))["filters"]
+        result = regime_filter(group, regime, dry)
+        f1, f2 = result["filters"]
         measured = f"{wet.mean():.3g}, {wet.size}" if wet.size else "none, 0"
         lines.append(f"| Bo = {regime.get('capillary.bond_number', math.nan):.3g} | {result['work_j']:.3g} | "
                      f"{f1.escape_speed_m_s:.3g}, {f2.escape_speed_m_s:.3g} | {f1.passing_fraction:.2f}, "
