@@ -16,6 +16,6 @@ liquid:
   cohesion: physical
   target_bond_number: null
 # Measured (docs/notebook/2026-12-24-cohesion-variants.md): its wet beds did not come to rest below
-# bed.wet_relax_velocity_m_s (3e-4 m/s) within 0.078 s of relaxation (vmax 2.9-3.0e-3 m/s, 170 CPU s
-# per bed), where the Bond scan's easo wet beds rest in 1.5 CPU s: run it with a CPU budget
+# bed.wet_relax_velocity_m_s (3e-4 m/s) within 0.078 s of relaxation (vmax 2.6-3.0e-3 m/s, 170 CPU s
+# per bed), where the Bond scan's easo wet beds rest in 3.4 CPU s: run it with a CPU budget
 # for wet beds of up to 2 s of relaxation each, or raise wet_relax_velocity_m_s and measure what it moves.
