@@ -82,7 +82,7 @@ class LocalExecutor:
         reset_stop()
         stream = self.stream or sys.stderr  # looked up now: tests swap sys.stderr
         todo = unfinished(plan, ws)
-        progress = Progress(jobs=self.jobs, fraction_of=lambda run: step_fraction(run.folder(ws)))
+        progress = Progress(jobs=self.jobs, fraction_of=lambda run: step_fraction(run.folder(ws)), work_of=work_kind)
         progress.plan([*plan.beds, *plan.impacts], todo)
         pending = {r.id for r in todo}
         schedule = _Schedule.of(todo, estimates((r, ws.status(r.folder(ws))) for r in [*plan.beds, *plan.impacts]

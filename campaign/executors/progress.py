@@ -1,7 +1,8 @@
 """What a campaign has done and how long the rest will take, counted per kind of run.
 
 Beds take minutes and impacts seconds, so one mean over both says nothing: each kind keeps its own
-counts and wall times, and its remaining work is its queued runs times its own mean plus what its running
+counts and wall times, and its remaining work is its queued runs, each at the mean of its own work (a
+bed's drop, relaxation or wetting: minutes against seconds) or else its kind's, plus what its running
 runs still need (from their step fraction where the deck plans an end, else the mean less their age).
 The estimate is that work spread over the workers, and never less than the longest running run still
 needs. A kind with no finished run yet is estimated from its running runs' step fractions, or not at all
@@ -69,7 +70,14 @@ class Progress:
     clock: Callable[[], float] = time.monotonic
     fraction_of: Callable[[Run], float | None] = lambda run: None
     """How far a running run has got (executors/stepping.step_fraction of its folder)."""
+    work_of: Callable[[Run], str] = lambda run: run.kind
+    """What a run does, within its kind (executors/ordering.work_kind: a bed's drop, relax or wet): a
+    dun2022 drop takes minutes and a wetting seconds, so a bed's remaining time is read per work."""
     tallies: dict[str, Tally] = field(default_factory=lambda: {k: Tally() for k in KINDS})
+    works: dict[str, Tally] = field(default_factory=dict)
+    """The wall times of the runs that ended here, per work (work_of)."""
+    pending: dict[str, Run] = field(default_factory=dict)
+    """The runs of the plan not yet started here."""
     started: dict[str, tuple[Run, float]] = field(default_factory=dict)
     start: float = field(default=-1.0)
     _lock: threading.Lock = field(default_factory=threading.Lock)
@@ -85,20 +93,24 @@ class Progress:
             tally = self.tallies[run.kind]
             tally.total += 1
             tally.skipped += run.id not in left
+        self.pending.update({r.id: r for r in todo})
 
     def began(self, run: Run) -> None:
         with self._lock:
+            self.pending.pop(run.id, None)
             self.started[run.id] = (run, self.clock())
 
     def ended(self, run: Run, ok: bool, wall_s: float | None = None) -> None:
         """A run ended (or was failed without running, when its bed failed: no wall time)."""
         with self._lock:
             self.started.pop(run.id, None)
+            self.pending.pop(run.id, None)
             tally = self.tallies[run.kind]
             tally.done += ok
             tally.failed += not ok
             if wall_s is not None:
                 tally.walls.append(wall_s)
+                self.works.setdefault(self.work_of(run), Tally()).walls.append(wall_s)
 
     def running(self) -> list[Running]:
         now = self.clock()
@@ -118,16 +130,21 @@ class Progress:
                    if r.run.kind == kind and r.fraction is not None and r.fraction >= MIN_FRACTION]
         return sum(guesses) / len(guesses) if guesses else None
 
+    def work_mean_s(self, run: Run, kind_mean_s: float | None) -> float | None:
+        """A run's expected wall seconds: the mean of its work's finished runs, else its kind's."""
+        mine = self.works.get(self.work_of(run))
+        return mine.mean_s if mine is not None and mine.mean_s is not None else kind_mean_s
+
     def work_s(self, kind: str, running: list[Running]) -> tuple[float | None, float]:
         """The kind's remaining wall seconds of work (None: unknown), and the most one running run needs."""
-        tally, mean = self.tallies[kind], self.mean_s(kind, running)
-        mine = [r for r in running if r.run.kind == kind]
-        queued = tally.total - tally.skipped - tally.done - tally.failed - len(mine)
-        needs = [r.remaining_s(mean) for r in mine]
-        if None in needs or (queued > 0 and mean is None):
+        mean = self.mean_s(kind, running)
+        with self._lock:
+            queued = [r for r in self.pending.values() if r.kind == kind]
+        needs = [r.remaining_s(self.work_mean_s(r.run, mean)) for r in running if r.run.kind == kind]
+        expected = [self.work_mean_s(r, mean) for r in queued]
+        if None in needs or None in expected:
             return None, 0.0
-        known = [n for n in needs if n is not None]
-        return queued * (mean or 0.0) + sum(known), max(known, default=0.0)
+        return sum(expected) + sum(needs), max(needs, default=0.0)
 
     def eta_s(self, kinds: tuple[str, ...] = KINDS, running: list[Running] | None = None) -> float | None:
         """Wall seconds until every run of these kinds has ended, with `jobs` workers; None: unknown."""

@@ -148,3 +148,23 @@ def test_the_fraction_is_against_the_statepoints_planned_last_step(tmp_path):
     assert step_fraction(tmp_path) is None
     (tmp_path / "statepoint.json").write_text(json.dumps({"derived": {"timestep_s": 1e-6}}))  # a bed
     assert step_fraction(tmp_path) is None
+
+
+def test_a_bed_is_estimated_from_its_own_work_drop_or_wetting():
+    """A dun2022 drop takes minutes and a wetting seconds: after one of each has ended, the beds left
+    are each estimated at their own work's mean, not at the mean of all beds."""
+    clock = Clock()
+    drops = [run(f"drop{i}aaaaaaa", "bed") for i in range(2)]
+    wets = [run(f"wet{i}bbbbbbbb", "bed", w=0.03) for i in range(6)]
+    work = {r.id: ("drop" if r in drops else "wet") for r in drops + wets}
+    p = Progress(jobs=1, clock=clock, work_of=lambda r: work[r.id])
+    p.plan(drops + wets, drops + wets)
+    for bed, wall in ((drops[0], 300.0), (wets[0], 6.0)):
+        p.began(bed)
+        clock.t += wall
+        p.ended(bed, True, wall)
+    # left: one drop at 300 s and five wettings at 6 s; the beds' mean (153 s) would say 6 x 153 s
+    assert p.eta_s(("bed",)) == pytest.approx(300.0 + 5 * 6.0)
+    p.began(drops[1])
+    clock.t += 100.0
+    assert p.eta_s(("bed",)) == pytest.approx(200.0 + 5 * 6.0)  # the running drop: its work's mean less its age
