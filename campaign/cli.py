@@ -114,6 +114,12 @@ def _parser() -> argparse.ArgumentParser:
                       "which are then not run; repeatable")
     add_executor_arguments(conv, "campaign converge --no-run")
     _bed_store_flag(conv)
+    scr = with_sweep("screen", "run the sweep's screen design (Morris and fractional factorial) on shared "
+                     "beds and impact points, and write tables/screen.csv, the ranking and screen_best.yaml")
+    scr.add_argument("-j", "--jobs", type=int, default=usable_cpus(),
+                     help="LIGGGHTS processes at a time (default: the CPUs this process may use)")
+    add_executor_arguments(scr, "campaign screen")
+    _bed_store_flag(scr)
     conv.add_argument("--reference", metavar="RUNG", default=None,
                       help="compare with this rung where the sweep compares with the faithful one (when the "
                       "faithful rung could not be afforded, the stiffest rung that ran); rungs with their own "
@@ -247,7 +253,12 @@ def _dispatch(args: argparse.Namespace) -> int:
     sweep = load_sweep(args.sweep)
     root = _workspace(args, sweep)
     rule = adaptive_rule(sweep.impact.repeats)
-    plan = make_plan(sweep) if rule is None else adaptive_plan(sweep, Workspace(root), rule)
+    if sweep.screen is not None:  # every command plans the screen's design (campaign/screen.py)
+        from .screen import screen_plan
+
+        plan = screen_plan(sweep).plan
+    else:
+        plan = make_plan(sweep) if rule is None else adaptive_plan(sweep, Workspace(root), rule)
     preflight(plan)
     handler = getattr(commands, f"cmd_{args.command.replace('-', '_')}")
     return handler(plan, root, args)

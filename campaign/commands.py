@@ -297,6 +297,34 @@ def cmd_converge(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     return EXIT_OK if outcome.ok and not tables.left_out else EXIT_RUN_FAILED
 
 
+def cmd_screen(plan: Plan, root: Path, args: argparse.Namespace) -> int:
+    """The screen's design rows as one campaign (resumable, as `campaign run`), then tables/screen.csv,
+    tables/screen_ranking.csv, figures/screen.png and screen_best.yaml (campaign/screen_run.py)."""
+    from .screen import screen_plan
+    from .screen_run import write_screen
+
+    if plan.sweep.screen is None:
+        raise UsageError(f"{args.sweep} has no screen: block (the parameters to screen and their ranges)")
+    sp = screen_plan(plan.sweep)
+    ws = _store_workspace(root, args)
+    executor = executor_for(args, tables_command="screen")
+    require_templates()
+    print(f"screen: {len(sp.rows)} parameter sets, {len(sp.plan.impacts)} impacts on {len(sp.plan.beds)} beds",
+          file=sys.stderr)
+    code = _run_plan(sp.plan, ws, executor, args)
+    if not all(is_done(ws, i) for i in sp.plan.impacts) and not executor.in_process:
+        return code
+    try:
+        out = write_screen(sp, ws, Path(args.sweep))
+    except ValueError as exc:
+        print(f"campaign: {exc}", file=sys.stderr)
+        return EXIT_RUN_FAILED
+    print(out["screen_ranking"].head(5).to_string(index=False))
+    print(f"\ntables: {ws.tables_dir}/screen.csv, screen_ranking.csv, screen_design.csv; figure: {out['figure']}; "
+          f"best set: {out['best']} (parameter set {out['best_row']})")
+    return code
+
+
 def cmd_run_one(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     from .converge import runnable_plan
     from .executors.run_one import run_several

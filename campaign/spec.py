@@ -590,6 +590,94 @@ class Convergence(Section):
     rungs: list[Rung] = Field(min_length=2, description="the rungs, the faithful one among them")
 
 
+SCREEN_OBSERVABLES = ADAPTIVE_OBSERVABLES
+"""The per-impact numbers a screen reads (the paper's: analysis.tables.OBSERVABLES)."""
+
+SCREEN_STATISTICS = ("mean", "slope", "wet_change")
+"""What a screen target reads from a parameter set's impacts (campaign/screen_stats.py)."""
+
+
+class ScreenParameter(Section):
+    """One setting a screen varies: a continuous range (Morris) or two discrete levels (fractional
+    factorial), with where the range comes from."""
+
+    range: list[Num] | None = Field(
+        None, min_length=2, max_length=2,
+        description="continuous: [low, high] in the setting's own unit (its field name says it); the Morris "
+        "grid spans it in `screen.levels` steps")
+    levels: list[Any] | None = Field(
+        None, min_length=2, max_length=2,
+        description="discrete: the two choices compared by the fractional factorial (values the setting allows)")
+    source: str = Field(min_length=1, description="where the range or the levels come from (the paper, a cited "
+                        "measurement, a LIGGGHTS default): a screen's verdict is only as good as its ranges")
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> ScreenParameter:
+        if (self.range is None) == (self.levels is None):
+            raise ValueError("give either range: [low, high] (continuous) or levels: [a, b] (discrete), not both")
+        if self.range is not None and not self.range[0] < self.range[1]:
+            raise ValueError(f"range: low must be below high, got {self.range}")
+        if self.levels is not None and self.levels[0] == self.levels[1]:
+            raise ValueError(f"levels: the two levels must differ, got {quoted(self.levels)}")
+        return self
+
+
+class ScreenTarget(Section):
+    """A number the paper states, read from each parameter set's impacts, with the precision it is stated
+    to: the ranking's distance is sum(((value outside [low, high]) / precision)^2)^0.5."""
+
+    name: str = Field(pattern=r"^[A-Za-z][A-Za-z0-9_]{0,63}$", description="column name of the target")
+    observable: Literal[SCREEN_OBSERVABLES] = Field(  # type: ignore[valid-type]
+        description="the per-impact number read: e_r, n_ej, v_ej (m/s), energy_ratio")
+    statistic: Literal[SCREEN_STATISTICS] = Field(
+        "mean", description="mean: the mean over V_in and impact points at `moisture`; slope: the least-squares "
+        "slope against V_in at `moisture` (the observable's unit per m/s); wet_change: the mean at `moisture` "
+        "over the dry mean, minus 1 (dimensionless)")
+    moisture: Num = Field(0.0, ge=0, le=0.3, description="the w (kg/kg) the target is read at; one of the "
+                          "sweep's liquid.moisture values (the dry one, 0, must be there for wet_change)")
+    low: Num | None = Field(None, description="lowest value the paper allows (the statistic's unit); null: none")
+    high: Num | None = Field(None, description="highest value the paper allows (the statistic's unit); null: none")
+    precision: Num = Field(gt=0, description="the precision the paper states the number to (the statistic's "
+                           "unit): a miss is counted in these, so the target's weight is 1/precision")
+
+    @model_validator(mode="after")
+    def _bounds(self) -> ScreenTarget:
+        if self.low is None and self.high is None:
+            raise ValueError("give low, high or both: a target without bounds ranks nothing")
+        if self.low is not None and self.high is not None and self.low > self.high:
+            raise ValueError(f"low ({self.low}) is above high ({self.high})")
+        return self
+
+
+class Screen(Section):
+    """`campaign screen`: which unstated choices move the numbers (Morris elementary effects for ranges,
+    a 2-level fractional factorial for discrete choices), and which parameter set comes nearest the
+    paper's targets. Every design row runs the sweep's own points on the same beds seeds and impact points."""
+
+    parameters: dict[str, ScreenParameter] = Field(
+        min_length=1, description="dotted setting (section.field) -> its range or levels and their source")
+    trajectories: Whole = Field(4, ge=2, le=100, description="Morris trajectories r: the continuous part "
+                                "runs r (k + 1) parameter sets for k ranges")
+    levels: Whole = Field(4, ge=2, le=20, description="Morris grid levels p (an even number keeps every step "
+                          "the same size, p / (2 (p - 1)) of the range)")
+    observables: list[Literal[SCREEN_OBSERVABLES]] = Field(  # type: ignore[valid-type]
+        default_factory=lambda: ["e_r", "n_ej", "v_ej"], min_length=1,
+        description="per-impact numbers whose mean per moisture is screened besides the targets")
+    targets: list[ScreenTarget] = Field(default_factory=list, description="the paper's numbers the "
+                                        "parameter sets are ranked against (tables/screen_ranking.csv)")
+    bootstrap: Whole = Field(200, ge=10, le=10_000, description="bootstrap resamples of the impact points "
+                             "for the intervals of mu*, mu and sigma")
+
+    @model_validator(mode="after")
+    def _even_levels(self) -> Screen:
+        if self.levels % 2:
+            raise ValueError(f"levels: {self.levels} is odd; an even p keeps every Morris step the same size")
+        names = [t.name for t in self.targets]
+        if len(set(names)) < len(names):
+            raise ValueError(f"targets: names must be unique, got {names}")
+        return self
+
+
 class Sweep(Section):
     """A whole campaign: base settings, their axes, repeats, and explicit extra cases."""
 
@@ -608,6 +696,9 @@ class Sweep(Section):
     convergence: Convergence | None = Field(
         None, description="a ladder of numerical settings for `campaign converge` (ignored by `campaign run`)"
     )
+    screen: Screen | None = Field(
+        None, description="parameters to screen and the targets to rank their sets against, for "
+        "`campaign screen` (campaign/screen.py); every command then plans the screen's design")
     extra_cases: list[dict[str, Any]] = Field(
         default_factory=list,
         description="explicit points: each maps dotted setting names to one value, over the first "
@@ -689,6 +780,7 @@ def parse_sweep(data: Any, source: str = "<sweep>") -> Sweep:
         raise SpecError(_grouped([_explain(err, Sweep) for err in exc.errors()])) from None
     cases, problems = _validated_extra_cases(sweep)
     problems += rung_problems(sweep)
+    problems += screen_problems(sweep)
     if problems:
         raise SpecError(_grouped(problems))
     if (size := matrix_size(sweep)) > MAX_IMPACTS:
@@ -866,3 +958,53 @@ def rung_problems(sweep: Sweep) -> list[str]:
 def load_sweep(path: str | Path) -> Sweep:
     """Read (campaign/sweepfile.py) and validate a sweep file."""
     return parse_sweep(read_sweep_file(path), str(path))
+
+
+def screen_problems(sweep: Sweep) -> list[str]:
+    """Every screened parameter must be a real setting that changes a run, and each end of its range or
+    each level must validate as a whole sweep; targets must be read at the sweep's moistures."""
+    screen = sweep.screen
+    if screen is None:
+        return []
+    if adaptive_rule(sweep.impact.repeats) is not None or sweep.convergence is not None or sweep.extra_cases:
+        return ["screen: a screen runs a fixed number of impact points per case on its own design: "
+                "drop impact.repeats.adaptive, convergence and extra_cases"]
+    problems = []
+    for key, param in screen.parameters.items():
+        problems += _screen_parameter_problems(sweep, key, param)
+    moistures = set(sweep.liquid.moisture)
+    for i, target in enumerate(screen.targets):
+        if target.moisture not in moistures:
+            problems.append(f"screen.targets.{i}.moisture: {target.moisture} is not one of liquid.moisture "
+                            f"{sorted(moistures)}")
+        if target.statistic == "wet_change" and (0.0 not in moistures or target.moisture == 0):
+            problems.append(f"screen.targets.{i}: wet_change needs 0 and a wet w among liquid.moisture")
+        if target.statistic == "slope" and len(sweep.impact.incident_velocity_m_s) < 2:
+            problems.append(f"screen.targets.{i}: a slope needs two or more impact.incident_velocity_m_s")
+    return problems
+
+
+def _screen_parameter_problems(sweep: Sweep, key: str, param: ScreenParameter) -> list[str]:
+    where = f"screen.parameters.{key}"
+    section, _, field = key.partition(".")
+    if section not in SECTIONS or field not in type(getattr(sweep, section)).model_fields:
+        return [f"{where}: unknown setting; use section.field with a section of {', '.join(SECTIONS)}"]
+    if NOT_RUN in field_roles(section, field):
+        return [f"{where}: changes no impact's simulation (a definition applied to the dumps or a count of "
+                "runs): runs of two parameter sets would be one run; screen settings that change a run"]
+    if key in sweep_axes_keys(sweep):
+        return [f"{where}: is an axis of the sweep (a list): a screened setting takes one value per parameter set"]
+    ends = param.range if param.range is not None else param.levels
+    problems = []
+    for value in ends:
+        try:
+            rung_sweep(sweep, {key: value})
+        except ValidationError as exc:
+            problems += [f"{where}: {quoted(value)} is not allowed: {_explain(e, Sweep)}" for e in exc.errors()]
+    return problems
+
+
+def sweep_axes_keys(sweep: Sweep) -> set[str]:
+    """The dotted settings the sweep gives as lists of two or more values."""
+    return {f"{s}.{f}" for s in SECTIONS for f, v in getattr(sweep, s).model_dump().items()
+            if isinstance(v, list) and len(v) > 1}
