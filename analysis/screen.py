@@ -33,9 +33,11 @@ class Quantity:
 
 
 def quantities(observables: list[str], moistures: list[float], targets: list[Quantity]) -> list[Quantity]:
-    """Each observable's mean at each moisture, then the targets' own quantities."""
-    own = [Quantity(f"{o}_w{w:g}", o, MEAN, w) for o in observables for w in moistures]
-    return own + [t for t in targets if t.name not in {q.name for q in own}]
+    """Each observable's mean at each moisture, then the targets' own quantities (a target that is one of
+    those means takes its place, under the target's name)."""
+    said = {(t.observable, t.statistic, t.moisture) for t in targets}
+    own = [Quantity(f"{o}_w{w:g}", o, MEAN, w) for o in observables for w in moistures if (o, MEAN, w) not in said]
+    return own + list(targets)
 
 
 @dataclass

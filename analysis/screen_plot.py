@@ -42,7 +42,10 @@ def screen_figure(table: pd.DataFrame, path: Path) -> Path:
     fig = Figure(figsize=(3.6 * cols, 3.0 * rows), layout="constrained")
     FigureCanvasAgg(fig)
     for i, name in enumerate(names):
-        _panel(fig.add_subplot(rows, cols, i + 1), table[table.quantity == name].dropna(subset=["mu_star"]), name)
+        part = table[table.quantity == name]
+        first = part.iloc[0]
+        title = f"{name}: {first.statistic} of {first.observable} at w = {first.moisture:g}"
+        _panel(fig.add_subplot(rows, cols, i + 1), part.dropna(subset=["mu_star"]), title)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=130)

@@ -1,0 +1,61 @@
+# Which of the paper's unstated choices move its headline numbers (issue 31): a Morris screen of the
+# continuous choices and a 2-level fractional factorial of the discrete ones, on the cheap rung of
+# sweeps/dun2022.yaml (its numerics and shortcuts) with a smaller bed, few V_in and few points.
+# `campaign screen sweeps/screen_dun2022.yaml -j 2` runs it; docs/guide/screen.md says what it writes.
+#
+# Choices the schema cannot express yet (not screened here):
+# - k_t/k_n (the paper's lambda): LIGGGHTS' hooke model sets k_t = k_n (2/7 k_n with ktToKnUser);
+#   no setting chooses it (hooke/stiffness would, /work/shared/notes/liggghts-3.8.0-facts.md sec. 2).
+# - the tangential damping: hooke's gamma_t = gamma_n (tangential_damping on); no setting scales it.
+# - when V_ej and P are read (analysis.ejection_speed_definition: launch, all_left, t_end): an analysis
+#   definition applied to the dumps, so two parameter sets differing in it are one run; a screen of
+#   definitions needs the report to analyse one run several ways, which it does not yet.
+# - the fraction of contacts that carry a bridge (only "one bridge per `coordination` contacts" and the
+#   paper's fixed volume are expressible: liquid.bridge_volume below).
+extends: dun2022.yaml
+name: screen_dun2022
+description: Morris + fractional-factorial screen of the paper's unstated choices on the cheap rung
+grains:
+  count: 1000                  # a fifth of the paper's bed: 40 <d> long, about 25 <d> deep
+bed:
+  length_diameters: 40
+  count: 1                     # one packing per parameter set: every set drops the same seeded grains
+  settle_velocity_m_s: 1.0e-4  # looser than the paper's 1e-5 m/s, as sweeps/demo.yaml: a screen is coarse
+impact:
+  incident_velocity_m_s: [2, 5]   # two speeds: N_ej's slope against V_in
+  repeats: 3                      # the same 3 seeded impact points in every parameter set
+  target_window_diameters: 10
+liquid:
+  moisture: [0, 0.03]          # dry, and the paper's wettest
+screen:
+  trajectories: 2              # Morris r: 2 (k + 1) = 8 sets for the k = 3 ranges
+  levels: 4                    # Morris p: steps of 2/3 of each range
+  bootstrap: 200
+  observables: [e_r, n_ej, v_ej]
+  parameters:
+    grains.diameter_mean_m:
+      range: [1.5e-4, 3.5e-4]
+      source: "the paper gives a distribution, not <d>; the span of sweeps/dun2022.yaml's truncated Gaussian (0.25 +- 2 x 0.05 mm)"
+    material.restitution_coefficient:
+      range: [0.5, 0.9]
+      source: "the paper gives none; 0.9 is sweeps/dun2022.yaml's value, 0.5 the bottom of the paper's dry e_r band (a wide bracket)"
+    liquid.min_separation_ratio:
+      range: [1.001, 1.1]
+      source: "LIGGGHTS' minSeparationDistanceRatio 1.01 (its examples, the schema default), a tenth and ten times the gap"
+    liquid.bridge_volume:
+      levels: [moisture, paper]
+      source: "the paper's V = 0.4/3 pi (R1^3 + R2^3) (Section 2.3) against w's liquid shared among 4 bridges (the schema default)"
+    liquid.model:
+      levels: [easo, washino]
+      source: "the two capillary laws LIGGGHTS 3.8.0 has (bridge on contact, or on approach within S_c)"
+    bed.wet_preparation:
+      levels: [relax_dry, drop_wet]
+      source: "the paper's 'stable under gravity and cohesive forces' read as the dry bed wetted, or as a wet drop"
+  targets:
+    - {name: dry_e_r, observable: e_r, moisture: 0, low: 0.5, high: 0.6, precision: 0.05}     # "0.5-0.6"
+    - {name: dry_v_ej, observable: v_ej, moisture: 0, low: 0.3, high: 0.3, precision: 0.05}   # "about 0.3 m/s": one digit
+    # The paper states no precision for the two below: N_ej grows with V_in (Fig. 10), counted in 1 grain
+    # per m/s; "the total number decreases with the increasing surface moisture", counted in 10% of the dry N_ej.
+    - {name: dry_n_ej_slope, observable: n_ej, statistic: slope, moisture: 0, low: 0, precision: 1.0}
+    - {name: wet_n_ej_change, observable: n_ej, statistic: wet_change, moisture: 0.03, high: 0, precision: 0.1}
+    # Its e_r change is "a slight decrease ... under the low moisture condition" (w = 0.01, not run here).
