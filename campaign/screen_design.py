@@ -4,9 +4,9 @@ Two parts, added, never crossed (a cross would multiply the cost):
 - the continuous parameters (`range`) get a Morris elementary-effects design (SALib): r trajectories of
   k + 1 sets each, consecutive sets of a trajectory differing in one parameter by one grid step, the
   discrete parameters at their first level;
-- the discrete parameters (`levels`) get a 2-level fractional factorial (SALib.sample.ff, resolution
-  III: main effects aliased with two-factor interactions, not with each other), the continuous
-  parameters at the sweep's base values.
+- the discrete parameters (`levels`) get a 2-level fractional factorial (SALib.sample.ff: a Hadamard
+  contrast and its foldover, so each level is in half the sets and the main effects are clear of each
+  other and of two-factor interactions), the continuous parameters at the sweep's base values.
 Both are seeded from the sweep's seed, so a sweep file always means the same design.
 """
 
@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from .spec import Screen, Sweep
+from .spec import Screen, Sweep, screen_values
 
 MORRIS, FACTORIAL = "morris", "factorial"
 
@@ -78,9 +78,9 @@ def factorial_unit(names: list[str], seed: int) -> np.ndarray:
 
 def _value(screen: Screen, key: str, u: float) -> Any:
     param = screen.parameters[key]
-    if param.range is not None:
-        low, high = param.range
-        return float(low + u * (high - low))
+    if param.range is not None:  # the grid point screen_values checked: u is i / (p - 1)
+        i = int(round(u * (screen.levels - 1)))
+        return float(screen_values(param, screen.levels)[i])
     return param.levels[int(round(u))]
 
 

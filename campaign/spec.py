@@ -994,14 +994,22 @@ def _screen_parameter_problems(sweep: Sweep, key: str, param: ScreenParameter) -
                 "runs): runs of two parameter sets would be one run; screen settings that change a run"]
     if key in sweep_axes_keys(sweep):
         return [f"{where}: is an axis of the sweep (a list): a screened setting takes one value per parameter set"]
-    ends = param.range if param.range is not None else param.levels
     problems = []
-    for value in ends:
+    for value in screen_values(param, sweep.screen.levels):
         try:
             rung_sweep(sweep, {key: value})
         except ValidationError as exc:
             problems += [f"{where}: {quoted(value)} is not allowed: {_explain(e, Sweep)}" for e in exc.errors()]
     return problems
+
+
+def screen_values(param: ScreenParameter, grid_levels: int) -> list[Any]:
+    """Every value a parameter takes in a screen: a range's Morris grid (p points, ends included), or
+    its levels. The design (campaign/screen_design.py) uses the same grid, so each is checked here."""
+    if param.range is None:
+        return list(param.levels)
+    low, high = param.range
+    return [low + i / (grid_levels - 1) * (high - low) for i in range(grid_levels)]
 
 
 def sweep_axes_keys(sweep: Sweep) -> set[str]:

@@ -89,6 +89,8 @@ def test_rows_share_impact_points_and_only_bed_neutral_rows_share_beds():
      "screen.parameters.liquid.model: 'rabinovich' is not allowed"),
     ({"analysis.ejection_height_diameters": {"range": [1, 2], "source": "x"}}, "changes no impact's simulation"),
     ({"impact.incident_velocity_m_s": {"range": [1, 2], "source": "x"}}, "is an axis of the sweep"),
+    ({"grains.count": {"range": [100, 200], "source": "x"}},  # p = 4: 133.33 grains
+     "screen.parameters.grains.count: 133.33"),
     ({"material.friction_coefficient": {"range": [0.1, 0.5], "levels": [0.1, 0.5], "source": "x"}},
      "give either range"),
 ])
@@ -101,6 +103,8 @@ def test_bad_parameters_are_refused_naming_the_field(change, message):
 
 def test_a_good_parameter_is_accepted_and_a_target_off_the_sweep_refused():
     assert _sweep().screen.parameters["liquid.model"].levels == ["easo", "washino"]
+    whole = _sweep({**SCREEN, "parameters": {"grains.count": {"range": [100, 400], "source": "x"}}})
+    assert {r.settings["grains.count"] for r in design(whole)} <= {100, 200, 300, 400}
     bad = {**SCREEN, "targets": [{**SCREEN["targets"][0], "moisture": 0.02}]}
     with pytest.raises(SpecError, match=r"screen\.targets\.0\.moisture"):
         _sweep(bad)

@@ -2,22 +2,14 @@
 
 from __future__ import annotations
 
-import os
-import subprocess
-import sys
-
 import pandas as pd
 import pytest
 import yaml
 
 from campaign.spec import load_sweep, read_yaml
 
-from ..conftest import ROOT, SWEEPS
-
-
-def campaign(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "campaign.cli", *args], cwd=ROOT, capture_output=True, text=True,
-                          env=dict(os.environ), timeout=900)
+from ..conftest import SWEEPS
+from .test_e2e import campaign
 
 
 @pytest.mark.liggghts
