@@ -427,7 +427,8 @@ def cmd_status(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     ws = Workspace(root)
     plan = workspace_plan(plan)  # a study's runs are its rungs', not the sweep's own settings'
     frame = status_frame(plan, ws)
-    print(f"workspace {root}" + (" (every rung of the convergence study)" if plan.sweep.convergence else ""))
+    print(f"workspace {root}" + (" (every rung of the convergence study)" if plan.sweep.convergence else "")
+          + (" (every parameter set of the screen; `campaign screen` writes its tables)" if plan.sweep.screen else ""))
     print(frame.groupby(["kind", "state"]).size().unstack(fill_value=0).to_string())
     failed = frame[frame.state.isin([FAILED, DAMAGED])]
     for reason, group in failed.groupby("reason"):

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis.screen import Quantity, Target, cube, effect_summary, miss, ranking
+from analysis.screen import Quantity, Target, cube, effect_summary, miss, quantity_values, ranking
 from campaign.screen import screen_plan
 from campaign.screen_design import FACTORIAL, MORRIS, design
 from campaign.screen_run import best_sweep
@@ -161,3 +161,15 @@ def test_best_set_is_a_sweep_file_plan_accepts(tmp_path):
     again = parse_sweep(best)
     assert again.screen is None and again.liquid.model == "washino"
     assert again.material.restitution_coefficient == [0.6] and again.name == "smoke_best"
+
+
+def test_slope_and_wet_change_read_what_they_say():
+    frame = pd.DataFrame([{"row": 0, "repeat": k, "incident_velocity_m_s": v, "moisture": w,
+                           "n_ej": (2.0 * v + 1) * (0.5 if w else 1.0)}
+                          for k in range(2) for v in (1.0, 2.0, 4.0) for w in (0.0, 0.03)])
+    c = cube(frame, ["n_ej"], 1)
+    every = np.arange(2)
+    assert quantity_values(c, Quantity("s", "n_ej", "slope", 0.0), every)[0] == pytest.approx(2.0)
+    assert quantity_values(c, Quantity("s", "n_ej", "slope", 0.03), every)[0] == pytest.approx(1.0)
+    assert quantity_values(c, Quantity("c", "n_ej", "wet_change", 0.03), every)[0] == pytest.approx(-0.5)
+    assert np.isnan(quantity_values(c, Quantity("m", "n_ej", "mean", 0.02), every)[0])  # not a moisture run

@@ -44,4 +44,4 @@ def test_a_tiny_screen_writes_its_tables_figure_and_a_best_sweep_plan_accepts(tm
     assert best.screen is None and best.name == f"{data['name']}_best"
     assert campaign("plan", str(ws / "screen_best.yaml")).returncode == 0
     status = campaign("status", str(sweep), "--workspace", str(ws))
-    assert status.returncode == 0, status.stderr
+    assert status.returncode == 0 and "every parameter set of the screen" in status.stdout, status.stderr
