@@ -112,9 +112,10 @@ def effect_summary(design: pd.DataFrame, y: np.ndarray, parameter: str, kind: st
         me = main_effect(design, y, parameter)
         return abs(me), me, np.nan
     ee = elementary_effects(design, y, parameter)
-    if len(ee) == 0 or np.isnan(ee).all():
+    ee = ee[np.isfinite(ee)]  # a step with a set whose runs failed gives no effect
+    if len(ee) == 0:
         return np.nan, np.nan, np.nan
-    return float(np.nanmean(np.abs(ee))), float(np.nanmean(ee)), float(np.nanstd(ee, ddof=1)) if len(ee) > 1 else np.nan
+    return float(np.mean(np.abs(ee))), float(np.mean(ee)), float(np.std(ee, ddof=1)) if len(ee) > 1 else np.nan
 
 
 def screen_table(c: Cube, design: pd.DataFrame, kinds: dict[str, str], qs: list[Quantity],

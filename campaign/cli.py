@@ -118,7 +118,9 @@ def _parser() -> argparse.ArgumentParser:
                      "beds and impact points, and write tables/screen.csv, the ranking and screen_best.yaml")
     scr.add_argument("-j", "--jobs", type=int, default=usable_cpus(),
                      help="LIGGGHTS processes at a time (default: the CPUs this process may use)")
-    add_executor_arguments(scr, "campaign screen")
+    scr.add_argument("--no-run", action="store_true",
+                     help="only rebuild the screen's tables, figure and screen_best.yaml from what has finished")
+    add_executor_arguments(scr, "campaign screen --no-run")
     _bed_store_flag(scr)
     conv.add_argument("--reference", metavar="RUNG", default=None,
                       help="compare with this rung where the sweep compares with the faithful one (when the "

@@ -307,13 +307,18 @@ def cmd_screen(plan: Plan, root: Path, args: argparse.Namespace) -> int:
         raise UsageError(f"{args.sweep} has no screen: block (the parameters to screen and their ranges)")
     sp = screen_plan(plan.sweep)
     ws = _store_workspace(root, args)
-    executor = executor_for(args, tables_command="screen")
-    require_templates()
+    executor = executor_for(args, tables_command="screen --no-run")
     print(f"screen: {len(sp.rows)} parameter sets, {len(sp.plan.impacts)} impacts on {len(sp.plan.beds)} beds",
           file=sys.stderr)
-    code = _run_plan(sp.plan, ws, executor, args)
-    if not all(is_done(ws, i) for i in sp.plan.impacts) and not executor.in_process:
-        return code
+    if args.no_run:  # the tables from what has finished (after a scheduler's jobs, or an interrupted screen)
+        with ws.lock():
+            tables = _tables_after(sp.plan, ws, by="screen")
+        code = EXIT_OK if not tables.left_out else EXIT_RUN_FAILED
+    else:
+        require_templates()
+        code = _run_plan(sp.plan, ws, executor, args)
+        if not all(is_done(ws, i) for i in sp.plan.impacts) and not executor.in_process:
+            return code
     try:
         out = write_screen(sp, ws, Path(args.sweep))
     except ValueError as exc:
