@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any
 import pandas as pd
 
 from .plan import BedRun, ImpactRun, Plan, largest_velocity_m_s, make_plan
+from .screen import screen_plan
 from .spec import SECTIONS, Sweep, expand_rungs, is_rung_setting, rung_sweep
 from .workspace import DONE, atomic_write_text
 
@@ -126,8 +127,9 @@ def workspace_plan(plan: Plan) -> Plan:
 def runnable_plan(sweep: Sweep, points: Mapping[str, int] | None = None) -> Plan:
     """Every run a job script of this sweep may ask `campaign run-one` for: the sweep's own plan (the
     arrays of `campaign run`, with an adaptive sweep's rounds so far: `points`, see plan.points_in) and a
-    study's every rung (those of `campaign converge --executor slurm`)."""
-    own = make_plan(sweep, points)
+    study's every rung (those of `campaign converge --executor slurm`); a screen's every parameter set
+    (campaign/screen.py: those of `campaign screen --executor slurm`)."""
+    own = screen_plan(sweep).plan if sweep.screen is not None else make_plan(sweep, points)
     study = workspace_plan(own)
     if study is own:
         return own

@@ -173,3 +173,14 @@ def test_slope_and_wet_change_read_what_they_say():
     assert quantity_values(c, Quantity("s", "n_ej", "slope", 0.03), every)[0] == pytest.approx(1.0)
     assert quantity_values(c, Quantity("c", "n_ej", "wet_change", 0.03), every)[0] == pytest.approx(-0.5)
     assert np.isnan(quantity_values(c, Quantity("m", "n_ej", "mean", 0.02), every)[0])  # not a moisture run
+
+
+def test_run_one_finds_every_run_of_the_screen():
+    """A scheduler's array task (`campaign run-one`) asks for a screen's runs by id: they must be planned."""
+    from campaign.converge import runnable_plan
+    from campaign.plan import make_plan
+
+    sweep = _sweep()
+    ids = {i.id for i in screen_plan(sweep).plan.impacts}
+    assert ids <= {i.id for i in runnable_plan(sweep).impacts}
+    assert not ids <= {i.id for i in make_plan(sweep).impacts}  # the sweep's own plan is not the screen's
