@@ -29,8 +29,8 @@ BEST = "screen_best.yaml"
 def _design(sp: ScreenPlan) -> pd.DataFrame:
     """The design with each parameter's unit position as u.<parameter> (what the effects divide by)."""
     frame = design_frame(sp.rows)
-    for key in sp.rows[0].unit:
-        frame[f"u.{key}"] = [r.unit[key] for r in sp.rows]
+    for key in sp.plan.sweep.screen.parameters:  # a factorial set has no position on a range: NaN
+        frame[f"u.{key}"] = [r.unit.get(key, np.nan) for r in sp.rows]
     return frame
 
 

@@ -184,3 +184,22 @@ def test_run_one_finds_every_run_of_the_screen():
     ids = {i.id for i in screen_plan(sweep).plan.impacts}
     assert ids <= {i.id for i in runnable_plan(sweep).impacts}
     assert not ids <= {i.id for i in make_plan(sweep).impacts}  # the sweep's own plan is not the screen's
+
+
+def test_tables_of_a_design_with_ranges_and_levels_from_constructed_runs():
+    """Every set's impacts get an e_r that grows with the restitution and drops with washino: the table
+    says so, the factorial's main effect for liquid.model and a Morris mu* for the range."""
+    from campaign.screen_run import results
+
+    sp = screen_plan(_sweep())
+    runs = sp.plan.impacts
+    e = {i.id: i.point["material"]["restitution_coefficient"] - 0.2 * (i.point["liquid"].get("model") == "washino")
+         for i in runs}
+    frame = pd.DataFrame({"run_id": list(e), "e_r": list(e.values()), "n_ej": 1.0, "v_ej": 0.3})
+    out = results(sp, frame)
+    table = out["screen"].set_index(["parameter", "quantity"])
+    assert table.loc[("material.restitution_coefficient", "e_r_w0.03"), "mu"] == pytest.approx(0.4)
+    assert table.loc[("liquid.model", "e_r_w0.03"), "mu"] == pytest.approx(-0.2)
+    assert table.loc[("liquid.model", "dry_e_r"), "mu"] == pytest.approx(0.0)  # a dry run has no capillary law
+    assert table.loc[("liquid.transfer", "e_r_w0.03"), "mu_star"] == pytest.approx(0.0)
+    assert len(out["screen_ranking"]) == len(sp.rows)
