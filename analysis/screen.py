@@ -103,7 +103,7 @@ def main_effect(design: pd.DataFrame, y: np.ndarray, parameter: str) -> float:
     """The factorial's main effect: mean at the second level minus mean at the first."""
     part = design[design.part == "factorial"]
     unit, idx = part[f"u.{parameter}"].to_numpy(float), part.row.to_numpy(int)
-    return float(np.nanmean(y[idx[unit == 1]]) - np.nanmean(y[idx[unit == 0]]))
+    return float(_nanmean(y[idx[unit == 1]], axis=0) - _nanmean(y[idx[unit == 0]], axis=0))
 
 
 def effect_summary(design: pd.DataFrame, y: np.ndarray, parameter: str, kind: str) -> tuple[float, float, float]:
