@@ -53,8 +53,8 @@ def why(old: pd.Series, new: pd.Series | None, regime: str) -> str:
         tail = f"; about {int(float(need))} impact points would decide it" if pd.notna(need) and need != "" else ""
         mde = new.get("min_detectable_effect")
         detect = f", the smallest effect detectable at this n is {float(mde):.3g}" if pd.notna(mde) and mde != "" else ""
-        return (f"{changed}its interval [{float(new.ci95_low):.3g}, {float(new.ci95_high):.3g}] holds both the paper's "
-                f"value and its negation: undecided at n={new.n}{detect}{tail}")
+        return (f"{changed}its interval [{float(new.ci95_low):.3g}, {float(new.ci95_high):.3g}] neither lies within "
+                f"nor excludes the paper's {new.paper}: undecided at n={new.n}{detect}{tail}")
     if verdict == CONTRADICTED:
         return f"{changed}its interval [{float(new.ci95_low):.3g}, {float(new.ci95_high):.3g}] excludes the paper's " \
                f"{new.paper}"
@@ -81,13 +81,25 @@ def changes_table(two_way: pd.DataFrame, claims: dict[str, pd.DataFrame | None])
     return rows
 
 
-def changes_section(claims: dict[str, pd.DataFrame | None], md_table, two_way: pd.DataFrame | None = None) -> list[str]:
-    """The section of the page; a line saying why it is empty where the older verdicts or tables lack."""
+SAME_CAMPAIGN = ("monolayer",)
+"""The regimes whose campaign is the one the two-way scorecard judged. The disks of 2026-12-16 ran
+LIGGGHTS' hooke at 70 GPa (k_n 2.0e6 N/m); the disks regime now runs the paper's linear law, so its
+cells would compare two campaigns, not two readings of one."""
+
+
+def changes_section(claims: dict[str, pd.DataFrame | None], md_table, two_way: pd.DataFrame | None = None,
+                    same_campaign: tuple[str, ...] = SAME_CAMPAIGN) -> list[str]:
+    """The section of the page (`md_table`: the page's table renderer); a line saying why it is empty
+    where the older verdicts or tables lack, and which regimes are left out because they changed."""
     two_way = read_two_way() if two_way is None else two_way
     lines = ["## What became of the two-way \"not reproduced\"", ""]
     if two_way is None:
         return lines + [f"The older verdicts ({TWO_WAY.relative_to(ROOT)}) are not in this checkout.", ""]
-    rows = changes_table(two_way, claims)
+    left_out = [k for k in claims if k not in same_campaign]
+    if left_out:
+        lines += [f"Left out: {', '.join(left_out)} (its campaign is not the one judged on 2026-12-16; the disks "
+                  "then ran LIGGGHTS' hooke at 70 GPa, now the paper's linear law).", ""]
+    rows = changes_table(two_way, {k: v for k, v in claims.items() if k in same_campaign})
     if not rows:
         return lines + ["No regime here has a claims table with a row that the two-way scorecard called "
                         "not reproduced.", ""]

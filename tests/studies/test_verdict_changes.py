@@ -46,8 +46,11 @@ def test_each_not_reproduced_cell_gets_its_new_verdict_and_reason():
 def test_a_missing_regime_or_row_is_said_not_hidden():
     rows = vc.changes_table(TWO_WAY, {"monolayer": claims([]).reindex(columns=list(MONO)), "disks": None})
     assert {r[3] for r in rows} == {"absent"}
-    text = "\n".join(vc.changes_section({"monolayer": MONO, "disks": DISKS}, md_table, TWO_WAY))
+    text = "\n".join(vc.changes_section({"monolayer": MONO, "disks": DISKS}, md_table, TWO_WAY,
+                                         same_campaign=("monolayer", "disks")))
     assert "Of its 4 such cells" in text and "| a_rises | monolayer |" in text
+    mono_only = "\n".join(vc.changes_section({"monolayer": MONO, "disks": DISKS}, md_table, TWO_WAY))
+    assert "Of its 3 such cells" in mono_only and "Left out: disks" in mono_only
 
 
 def test_the_committed_two_way_verdicts_are_read():
