@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 
 from .derive import derive_numerics, diameter_range_m
-from .liquid import capillary_block
+from .liquid import bridge_volume_problems, capillary_block
 from .physics import grain_mass_kg
 from .settings import PointLike, as_point
 
@@ -62,6 +62,8 @@ def viscous_timestep_problems(point: PointLike, relaxed: bool = False) -> list[s
     """A wet point whose time step (its own: an impact's, or a bed's with `relaxed` as derive_numerics
     takes it) is above what the smallest pair's bridge drag needs; empty for a dry point or one that holds."""
     point = as_point(point)
+    if bridge_volume_problems(point):
+        return []  # no bridge to drag: liquid.bridge_volume_problems says why (a volume below the binary's floor)
     block = capillary_block(point)
     if block is None or block.viscosity_pa_s == 0:
         return []
