@@ -101,13 +101,13 @@ def judge_round(state: AdaptiveState, rule: AdaptiveRule, runs: pd.DataFrame) ->
         if cid in stopped:
             continue
         n = int(len(group))
+        # a round is judged only when all its runs are done, and ceil(max_points k / rounds) grows with k
+        # (rounds <= max_points): every look has more points than the last, and the last look has max_points
         history = [*state.history(cid), n]
-        if len(set(history)) < len(history):  # no new points since the last look: nothing to spend
-            history = history[:-1]
-        looks = {obs: look(group[obs].to_numpy(dtype=float), seq, history or [n], null=None) for obs in rule.observables}
+        looks = {obs: look(group[obs].to_numpy(dtype=float), seq, history, null=None) for obs in rule.observables}
         decisions = {lk.decision for lk in looks.values()}
         if n >= rule.max_points or round_no >= rule.rounds:
-            decision = STOP_MAX_POINTS if n >= rule.max_points else "last round"
+            decision = STOP_MAX_POINTS
         elif decisions <= {STOP_PRECISE, STOP_DECIDED}:
             decision = STOP_PRECISE
         else:

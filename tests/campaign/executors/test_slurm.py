@@ -179,6 +179,12 @@ def test_submit_without_sbatch_says_how(tmp_path, monkeypatch, capsys):
     (["--slurm-partition", "short\n"], "--slurm-partition"),
     (["--slurm-time", "01:00:00\n"], "HH:MM:SS"),
     (["--slurm-account", "geo\n"], "--slurm-account"),
+    # extra options and setup lines: refused before a script is written
+    (["--slurm-extra=--time=01:00:00"], "the scripts set --time themselves; use --slurm-time"),
+    (["--slurm-extra=--array=0-3"], "the scripts set --array themselves"),
+    (["--slurm-extra=qos normal"], "an sbatch option as --name or --name=value"),
+    (["--slurm-extra=--comment=a;rm -rf ~"], "an sbatch option as --name or --name=value"),
+    (["--slurm-setup", "module load x\nexit 0"], "one shell line, without line breaks"),
 ])
 def test_bad_slurm_options_are_refused(tmp_path, capsys, args, message):
     ws = tmp_path / "ws"
@@ -359,20 +365,6 @@ def test_extra_sbatch_options_and_setup_lines_reach_every_array_script(tmp_path)
         assert "#SBATCH --qos=normal\n#SBATCH --mem=4G\n" in script
         setup = script.index("module load liggghts\nsource ~/venv/bin/activate\n")
         assert script.index("set -euo pipefail") < setup < script.index("exec ")  # in order, before the run
-
-
-@pytest.mark.parametrize("given, needle", [
-    (["--slurm-extra=--time=01:00:00"], "the scripts set --time themselves; use --slurm-time"),
-    (["--slurm-extra=--array=0-3"], "the scripts set --array themselves"),
-    (["--slurm-extra=qos normal"], "an sbatch option as --name or --name=value"),
-    (["--slurm-extra=--comment=a;rm -rf ~"], "an sbatch option as --name or --name=value"),
-    (["--slurm-setup", "module load x\nexit 0"], "one shell line, without line breaks"),
-])
-def test_bad_extra_options_and_setup_lines_are_refused_before_a_script_is_written(tmp_path, capsys, given, needle):
-    ws = tmp_path / "ws"
-    assert slurm_run(ws, *given) == 2
-    assert needle in capsys.readouterr().err
-    assert not (ws / "slurm").exists()
 
 
 def test_jobs_default_to_the_cpus_this_process_may_use(monkeypatch):
