@@ -52,6 +52,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import pandas as pd
 
+from . import confidence
 from .lack_of_fit import lack_of_fit
 from .stats import detectable_factor, t_quantile
 from .tables import NOT_CASE_COLUMNS, SETTING_PREFIXES
@@ -100,8 +101,9 @@ class Estimate:
 
 
 def t_interval(centre: float, se: float, df: float, n: int, points: int | None = None) -> Estimate:
-    """The two-sided 95% Student-t interval centre +- t_{0.975,df} se, with what made it."""
-    half = t_quantile(0.975, df) * se
+    """The two-sided Student-t interval centre +- t_{0.975,df} se (95%, or a sequential look's coverage:
+    analysis/confidence.py), with what made it."""
+    half = t_quantile(confidence.upper_probability(), df) * se
     return Estimate(centre, centre - half, centre + half, n, points, se, df)
 
 
@@ -157,7 +159,8 @@ def median_estimate(values: pd.Series, points: np.ndarray | None = None) -> Esti
     x = np.sort(point_values(values, points))
     g, n = x.size, int(np.isfinite(pd.to_numeric(values, errors="coerce")).sum())
     centre = float(np.median(x)) if g else math.nan
-    ks = [k for k in range(1, g // 2 + 1) if 1 - 2 * stats.binom.cdf(k - 1, g, 0.5) >= 0.95]
+    level = confidence.coverage()
+    ks = [k for k in range(1, g // 2 + 1) if 1 - 2 * stats.binom.cdf(k - 1, g, 0.5) >= level]
     if not ks:
         return Estimate(centre, math.nan, math.nan, n, g if points is not None else None)
     k = ks[-1]
@@ -297,7 +300,7 @@ def spread_trend(runs: pd.DataFrame, observable: str, seed: int = 20220052, meas
     with warnings.catch_warnings():  # a draw with fewer than 2 values in a case has no spread: NaN
         warnings.simplefilter("ignore", RuntimeWarning)
         slopes = slope(_spread(m[:, draws], 2, measure).T)  # BOOTSTRAP x cases -> BOOTSTRAP
-        low, high = np.nanpercentile(slopes, [2.5, 97.5])
+        low, high = np.nanpercentile(slopes, confidence.tail_percentiles())
         se = float(np.nanstd(slopes, ddof=1))
     return Estimate(centre, float(low), float(high), n, m.shape[1] if point_ids is not None else None,
                     se, m.shape[1] - 1)
@@ -315,9 +318,9 @@ def verdict_sign(est: Estimate, expected: int) -> tuple[str, str]:
         return NOT_TESTABLE, too_few(est)
     if est.low > 0 or est.high < 0:
         if (est.low > 0) == (expected > 0):
-            return REPRODUCED, "the 95% interval lies on the paper's side of zero"
-        return CONTRADICTED, "the 95% interval lies on the other side of zero"
-    return NOT_SHOWN, "undecided at this n: the 95% interval contains zero"
+            return REPRODUCED, f"the {confidence.label()} interval lies on the paper's side of zero"
+        return CONTRADICTED, f"the {confidence.label()} interval lies on the other side of zero"
+    return NOT_SHOWN, f"undecided at this n: the {confidence.label()} interval contains zero"
 
 
 def _band_text(low: float, high: float) -> tuple[str, str]:
@@ -336,10 +339,10 @@ def verdict_band(est: Estimate, low: float, high: float, inside: str, outside: s
         return NOT_TESTABLE, too_few(est)
     within, beyond = _band_text(low, high)
     if low <= est.low and est.high <= high:
-        return REPRODUCED, f"the 95% interval lies {within}: {inside}"
+        return REPRODUCED, f"the {confidence.label()} interval lies {within}: {inside}"
     if est.high < low or est.low > high:
-        return CONTRADICTED, f"the 95% interval lies {beyond}: {outside}"
-    return NOT_SHOWN, f"undecided at this n: the 95% interval holds values {within} and {beyond}"
+        return CONTRADICTED, f"the {confidence.label()} interval lies {beyond}: {outside}"
+    return NOT_SHOWN, f"undecided at this n: the {confidence.label()} interval holds values {within} and {beyond}"
 
 
 def verdict_range(est: Estimate, low: float, high: float) -> tuple[str, str]:
@@ -630,7 +633,7 @@ def _linearity_claim(wet: bool, linear: bool):
 def _deciding_level(fit, margin: float) -> int:
     """The V_in level whose departure decides: the one shown furthest beyond the margin where one is,
     else the one whose interval reaches furthest from zero (all within the margin iff it is)."""
-    reach = np.abs(fit.share) + t_quantile(1 - 0.025 / fit.levels.size, fit.df) * fit.se
+    reach = np.abs(fit.share) + t_quantile(1 - (1 - confidence.upper_probability()) / fit.levels.size, fit.df) * fit.se
     inner = np.abs(fit.share) - (reach - np.abs(fit.share))
     return int(np.argmax(inner)) if (inner > margin).any() else int(np.argmax(reach))
 
@@ -649,7 +652,7 @@ def _wet_lack_of_fit(runs: pd.DataFrame):
     if fit is None:
         return None, NOT_TESTABLE, "fewer than three V_in levels or three impact points with a value at each"
     k = _deciding_level(fit, LINEAR_MARGIN)
-    half = t_quantile(1 - 0.025 / fit.levels.size, fit.df) * fit.se[k]
+    half = t_quantile(1 - (1 - confidence.upper_probability()) / fit.levels.size, fit.df) * fit.se[k]
     on_points = fit.points if points_of(sub) is not None else None
     est = Estimate(float(fit.share[k]), float(fit.share[k] - half), float(fit.share[k] + half), fit.n, on_points,
                    float(fit.se[k]), fit.df)

@@ -7,6 +7,11 @@ repeated interval (analysis/sequential.py) is not yet within the target. The sta
 workspace's `adaptive.json`, one entry per round, so that `campaign status` can say why each case stopped,
 `campaign report` can plan every point already run, and a rerun after an interrupt goes on from the last
 judged round. Points keep their ids when later rounds add others (a point's id is its case and repeat).
+
+Under `stop_on: verdicts` the cases go on together until every watched statement of the paper is
+decided: each round reads the claims table (analysis/claims.py) at that round's repeated-interval
+coverage (analysis/confidence.py), the coverage that O'Brien-Fleming spending gives the look, so a verdict
+read at the round the campaign stopped keeps its 95% over all the looks taken.
 """
 
 from __future__ import annotations
@@ -17,7 +22,10 @@ from pathlib import Path
 from typing import Any
 
 import pandas as pd
+from scipy import stats
 
+from analysis import confidence
+from analysis.claims import CLAIMS, CONTRADICTED, NOT_SHOWN, NOT_TESTABLE, REPRODUCED, claims_table
 from analysis.files import atomic_write_json
 from analysis.sequential import CONTINUE, STOP_DECIDED, STOP_MAX_POINTS, STOP_PRECISE, SequentialRule, look
 
@@ -66,6 +74,8 @@ def load_state(root: Path, rule: AdaptiveRule) -> AdaptiveState:
     if not path.exists():
         return AdaptiveState(rule.model_dump())
     data = json.loads(path.read_text())
+    if isinstance(data.get("rule"), dict):  # a state written before a setting existed has its default
+        data["rule"] = {**AdaptiveRule.model_construct().model_dump(), **data["rule"]}
     if data.get("rule") != rule.model_dump():
         raise ValueError(f"{path}: written under the adaptive rule {data.get('rule')}, the sweep now says "
                          f"{rule.model_dump()}: a group-sequential rule is fixed before the first run; "
@@ -89,13 +99,46 @@ def planned_points(state: AdaptiveState, rule: AdaptiveRule) -> dict[str, int]:
     return out
 
 
+def look_coverage(rule: AdaptiveRule, round_no: int) -> float:
+    """The two-sided coverage of round `round_no`'s repeated interval, at the planned information
+    fractions of the rounds so far (0.95 is the last round's only for one round)."""
+    seq = sequential(rule)
+    z = seq.boundaries([seq.points_after(k) for k in range(1, round_no + 1)])[-1]
+    return float(1.0 - 2.0 * stats.norm.sf(z))
+
+
+DECIDED = (REPRODUCED, CONTRADICTED)
+
+
+def undecided(verdict: str, why: str) -> bool:
+    """A row more points can decide: not shown, or not testable for too few values so far (a row not
+    testable for another reason, a visual statement or a level the sweep lacks, never will be)."""
+    return verdict == NOT_SHOWN or (verdict == NOT_TESTABLE and why.startswith("too few values"))
+
+
+def read_claims(rule: AdaptiveRule, runs: pd.DataFrame, round_no: int) -> dict[str, Any]:
+    """The watched claims at this round's coverage: {"coverage": c, "claims": {id: verdict, interval}}."""
+    level = look_coverage(rule, round_no)
+    watched = None if rule.claims is None else [c for c in CLAIMS if c.id in rule.claims]
+    with confidence.at_coverage(level):
+        table = claims_table(runs, watched)
+    if watched is None:
+        table = table[[v in DECIDED or undecided(v, w) for v, w in zip(table.verdict, table.why)]]
+    return {"coverage": level, "claims": {r.id: {"verdict": r.verdict, "measured": r.measured, "low": r.ci95_low,
+                                                 "high": r.ci95_high, "n_points": r.n_points}
+                                          for r in table.itertuples()}}
+
+
 def judge_round(state: AdaptiveState, rule: AdaptiveRule, runs: pd.DataFrame) -> dict[str, Any]:
     """Look at every case still running: each watched observable's repeated interval; a case stops when
     every one is precise (or decided away from its null, which a mean has none of), or at max_points.
-    Appends the round to `state` and returns it."""
+    Under stop_on verdicts every case goes on until each watched claim is decided. Appends the round to
+    `state` and returns it."""
     seq = sequential(rule)
     stopped = state.stopped()
     round_no = state.judged + 1
+    verdicts = read_claims(rule, runs, round_no) if rule.stop_on == "verdicts" else None
+    all_decided = verdicts is not None and all(c["verdict"] in DECIDED for c in verdicts["claims"].values())
     cases: dict[str, Any] = {}
     for cid, group in runs.groupby("case_id", sort=False):
         if cid in stopped:
@@ -108,6 +151,8 @@ def judge_round(state: AdaptiveState, rule: AdaptiveRule, runs: pd.DataFrame) ->
         decisions = {lk.decision for lk in looks.values()}
         if n >= rule.max_points or round_no >= rule.rounds:
             decision = STOP_MAX_POINTS
+        elif verdicts is not None:
+            decision = STOP_DECIDED if all_decided else CONTINUE
         elif decisions <= {STOP_PRECISE, STOP_DECIDED}:
             decision = STOP_PRECISE
         else:
@@ -116,7 +161,7 @@ def judge_round(state: AdaptiveState, rule: AdaptiveRule, runs: pd.DataFrame) ->
                            "looks": {o: {"n": lk.n, "mean": lk.mean, "low": lk.low, "high": lk.high,
                                          "critical_z": lk.critical, "decision": lk.decision}
                                      for o, lk in looks.items()}}
-    entry = {"round": round_no, "cases": cases}
+    entry = {"round": round_no, "cases": cases, **(verdicts or {})}
     state.rounds.append(entry)
     return entry
 
@@ -147,12 +192,18 @@ def state_table(state: AdaptiveState, keys: pd.DataFrame | None = None) -> pd.Da
 
 def status_lines(state: AdaptiveState, rule: AdaptiveRule) -> list[str]:
     """What `campaign status` says about the rounds: how many, and per round how many cases stopped why."""
+    goal = (f"until every watched claim is decided ({len(rule.claims) if rule.claims else 'all decidable'})"
+            if rule.stop_on == "verdicts" else
+            f"target half-width {rule.target_relative_half_width:g} of the mean for {', '.join(rule.observables)}")
     lines = [f"adaptive: {state.judged} of {rule.rounds} rounds judged (max {rule.max_points} points per case, "
-             f"target half-width {rule.target_relative_half_width:g} of the mean for {', '.join(rule.observables)}, "
-             f"O'Brien-Fleming spending, alpha {rule.alpha:g})"]
+             f"{goal}, O'Brien-Fleming spending, alpha {rule.alpha:g})"]
     for r in state.rounds:
         counts = pd.Series([c["decision"] for c in r["cases"].values()]).value_counts()
         lines.append(f"  round {r['round']}: " + ", ".join(f"{n} {d}" for d, n in counts.items()))
+        if "claims" in r:
+            open_ = sorted(cid for cid, c in r["claims"].items() if c["verdict"] not in DECIDED)
+            lines.append(f"    claims at {100 * r['coverage']:.6g}% coverage: {len(r['claims']) - len(open_)} of "
+                         f"{len(r['claims'])} decided" + (f"; open: {', '.join(open_)}" if open_ else ""))
     if finished(state, rule) and state.rounds:
         lines.append("  every case has stopped")
     return lines

@@ -268,12 +268,30 @@ class AdaptiveRule(Section):
         default_factory=lambda: ["n_ej", "e_r"], min_length=1,
         description="the per-impact numbers whose intervals decide when a case stops: e_r, n_ej, v_ej, energy_ratio")
     alpha: Num = Field(0.05, gt=0, lt=0.5, description="two-sided error spent over all looks (dimensionless)")
+    stop_on: Literal["precision", "verdicts"] = Field(
+        "precision", description="precision: each case stops on its own once every watched observable's "
+        "repeated interval is within target_relative_half_width of its mean; verdicts: every case goes on "
+        "until each watched claim of the paper (`claims`) is decided (reproduced or contradicted) in the "
+        "claims table read at the round's repeated-interval coverage, or max_points")
+    claims: list[str] | None = Field(
+        None, min_length=1, description="with stop_on verdicts: the ids of analysis.claims' rows (the "
+        "claim column of tables/claims.csv) the campaign waits for; null: every row that a campaign can "
+        "decide (the visual statements left out)")
 
     @model_validator(mode="after")
     def _rounds_fit(self) -> AdaptiveRule:
         if self.rounds > self.max_points:
             raise ValueError(f"rounds ({self.rounds}) must not exceed max_points ({self.max_points}): "
                              "every round adds at least one point")
+        if self.claims is not None:
+            from analysis.claims import CLAIMS
+
+            known = [c.id for c in CLAIMS]
+            unknown = [c for c in self.claims if c not in known]
+            if unknown:
+                raise ValueError(f"claims {unknown} are not claim ids; allowed: {', '.join(known)}")
+            if self.stop_on != "verdicts":
+                raise ValueError("claims is read only with stop_on: verdicts")
         return self
 
 
