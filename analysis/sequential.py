@@ -101,6 +101,69 @@ def critical_values(fractions: list[float] | np.ndarray, alpha: float = 0.05) ->
     return np.asarray(_critical_values(tuple(round(float(x), 12) for x in t), float(alpha)))
 
 
+T_BOUNDARY_STREAMS = 400_000
+"""Simulated null streams behind the t boundaries: the crossing probability each look spends is met to
+about +-0.0003 (binomial sd of 0.05 over this many)."""
+T_BOUNDARY_MAX_POINTS = 400
+"""Looks beyond this many points take the level-carried t: the simulation's cost grows with the looks only,
+but by then t and z differ by under 0.5% at every look of 30 points or more."""
+
+
+def _null_t_statistics(points: tuple[int, ...], streams: int, seed: int) -> np.ndarray:
+    """|t| of the running mean at each look of `streams` normal null streams, shape (streams, looks).
+    Each look's new values enter only through their sum S ~ N(0, m) and their own sum of squared
+    deviations W ~ chi2(m - 1), independent of S: the same statistics as drawing every value, in
+    memory of one number per look."""
+    rng = np.random.default_rng(seed)
+    total = np.zeros(streams)
+    squares = np.zeros(streams)
+    out = np.empty((streams, len(points)))
+    previous = 0
+    for k, n in enumerate(points):
+        m = n - previous
+        s = rng.normal(0.0, math.sqrt(m), streams)
+        w = rng.chisquare(m - 1, streams) if m > 1 else np.zeros(streams)
+        total += s
+        squares += w + s * s / m
+        var = (squares - total * total / n) / (n - 1) if n > 1 else np.full(streams, np.nan)
+        out[:, k] = np.abs(total / n) / np.sqrt(var / n)
+        previous = n
+    return out
+
+
+@functools.lru_cache(maxsize=128)
+def _t_critical_values(points: tuple[int, ...], max_points: int, alpha: float, streams: int) -> tuple[float, ...]:
+    spent = [obrien_fleming_spent(min(n, max_points) / max_points, alpha) for n in points]
+    t = _null_t_statistics(points, streams, seed=20220052)
+    alive = np.ones(streams, dtype=bool)
+    values, previous = [], 0.0
+    for k, n in enumerate(points):
+        crossings = int(round((spent[k] - previous) * streams))
+        column = t[alive, k]
+        if n < 2 or crossings < 1 or column.size <= crossings:
+            c = math.inf
+        else:
+            c = float(np.partition(column, column.size - crossings - 1)[column.size - crossings - 1])
+        values.append(c)
+        alive &= ~(t[:, k] > c)
+        previous = spent[k]
+    return tuple(values)
+
+
+def t_boundaries(points: list[int], max_points: int, alpha: float = 0.05) -> np.ndarray:
+    """Critical values for Student's t statistic of the running mean at looks with these point counts:
+    each look's crossing probability under a normal null is the O'Brien-Fleming spending's increment,
+    found by simulating the t statistics themselves (deterministic seed). Carrying the normal boundaries
+    to t by their level leaks when the first looks have few points (5.9% instead of 5% at eight looks
+    of ten points: docs/notebook/2026-12-24-adaptive-points.md); these do not. Beyond
+    T_BOUNDARY_MAX_POINTS the level-carried values are returned."""
+    counts = tuple(int(n) for n in points)
+    if counts[-1] > T_BOUNDARY_MAX_POINTS:
+        z = critical_values([min(n, max_points) / max_points for n in counts], alpha)
+        return np.array([t_critical(c, n - 1) for c, n in zip(z, counts)])
+    return np.asarray(_t_critical_values(counts, int(max_points), float(alpha), T_BOUNDARY_STREAMS))
+
+
 def t_critical(z: float, df: float) -> float:
     """The Student-t critical value with the same two-sided level as the normal's z."""
     if not math.isfinite(z):
@@ -132,6 +195,10 @@ class SequentialRule:
         spending takes the real fractions, so a round with failed runs spends its own share)."""
         return critical_values([min(n, self.max_points) / self.max_points for n in points], self.alpha)
 
+    def t_boundaries(self, points: list[int]) -> np.ndarray:
+        """The same looks' critical values for the t statistic (t_boundaries)."""
+        return t_boundaries(points, self.max_points, self.alpha)
+
 
 @dataclass(frozen=True)
 class Look:
@@ -141,7 +208,10 @@ class Look:
     low: float
     high: float
     critical: float
+    """The spending's boundary on the normal scale, z."""
     decision: str
+    critical_t: float = math.inf
+    """The factor on the standard error the interval used: the t boundary of this look."""
 
 
 def look(values: np.ndarray, rule: SequentialRule, history: list[int], null: float | None = 0.0) -> Look:
@@ -156,7 +226,7 @@ def look(values: np.ndarray, rule: SequentialRule, history: list[int], null: flo
         return Look(n, float("nan"), float("nan"), float("nan"), float("inf"),
                     STOP_MAX_POINTS if n >= rule.max_points else CONTINUE)
     z = rule.boundaries(history)[-1]
-    c = t_critical(z, n - 1)
+    c = float(rule.t_boundaries(history)[-1])
     mean, se = float(x.mean()), float(x.std(ddof=1) / math.sqrt(n))
     low, high = mean - c * se, mean + c * se
     if null is not None and (low > null or high < null):
@@ -168,7 +238,7 @@ def look(values: np.ndarray, rule: SequentialRule, history: list[int], null: flo
         decision = STOP_MAX_POINTS
     else:
         decision = CONTINUE
-    return Look(n, mean, low, high, c, decision)
+    return Look(n, mean, low, high, z, decision, c)
 
 
 def run_stream(stream: np.ndarray, rule: SequentialRule, null: float | None = 0.0) -> Look:

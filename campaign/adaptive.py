@@ -159,7 +159,8 @@ def judge_round(state: AdaptiveState, rule: AdaptiveRule, runs: pd.DataFrame) ->
             decision = CONTINUE
         cases[str(cid)] = {"n": n, "decision": decision,
                            "looks": {o: {"n": lk.n, "mean": lk.mean, "low": lk.low, "high": lk.high,
-                                         "critical_z": lk.critical, "decision": lk.decision}
+                                         "critical_z": lk.critical, "critical_t": lk.critical_t,
+                                         "decision": lk.decision}
                                      for o, lk in looks.items()}}
     entry = {"round": round_no, "cases": cases, **(verdicts or {})}
     state.rounds.append(entry)

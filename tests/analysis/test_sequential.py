@@ -75,3 +75,14 @@ def test_a_case_mean_stops_on_its_half_width_not_on_a_sign():
     loose = 10.0 + np.tile([-8.0, 8.0], 5)
     assert seq.look(loose, rule, [10], null=None).decision == seq.CONTINUE
     assert seq.run_stream(np.r_[loose, loose, loose, loose], rule, null=None).decision == seq.STOP_MAX_POINTS
+
+
+def test_t_boundaries_spend_alpha_on_independent_t_streams():
+    points = (10, 20, 30, 40, 50, 60, 70, 80)
+    c = seq.t_boundaries(list(points), 80)
+    t = seq._null_t_statistics(points, 100_000, seed=99)  # not the design's seed
+    crossed = np.any(t > c, axis=1).mean()
+    assert crossed == pytest.approx(0.05, abs=0.0025)  # MC sd 0.0007
+    level_carried = np.array([seq.t_critical(z, n - 1) for z, n in zip(seq.critical_values(np.array(points) / 80), points)])
+    assert np.any(t > level_carried, axis=1).mean() > crossed  # carried by level, the same looks spend more
+
