@@ -59,13 +59,21 @@ def damping_ratio(restitution: float) -> float:
     return -math.log(restitution) / physics.damping_ratio_factor(restitution)
 
 
-def linear_spring(youngs_pa: float, mean_pair: physics.Pair, restitution: float) -> LinearSpring:
+KT_OVER_KN_OF = {"equal": KT_OVER_KN, "two_sevenths": 2.0 / 7.0}
+"""k_t/k_n of each material.tangential_stiffness: hooke's own, or its ktToKnUser's 2/7."""
+
+
+def linear_spring(youngs_pa: float, mean_pair: physics.Pair, restitution: float,
+                  tangential_stiffness: str = "equal", tangential_damping: str = "normal") -> LinearSpring:
     """The deck's spring at this E: the mean pair's k_n, and the damping `hooke` gives that pair,
     gamma_n = sqrt(4 meff k_n ln^2 e / (ln^2 e + pi^2)), entered per unit mass; gamma_t = gamma_n as
-    `hooke` (tangential_damping on)."""
+    `hooke` (tangential_damping normal), none (off), or the critical 2 sqrt(meff k_t) of the paper's
+    formulas (critical), also per unit mass."""
     kn = physics.normal_stiffness_n_m(mean_pair, youngs_pa, 0.0, 0.0, "linear_paper")
+    kt = KT_OVER_KN_OF[tangential_stiffness] * kn
     gamma = 2.0 * damping_ratio(restitution) * math.sqrt(kn / mean_pair.meff_kg)
-    return LinearSpring(kn_n_m=kn, kt_n_m=KT_OVER_KN * kn, gamman_per_s=gamma, gammat_per_s=gamma)
+    gamma_t = {"normal": gamma, "off": 0.0, "critical": 2.0 * math.sqrt(kt / mean_pair.meff_kg)}[tangential_damping]
+    return LinearSpring(kn_n_m=kn, kt_n_m=kt, gamman_per_s=gamma, gammat_per_s=gamma_t)
 
 
 def pair_restitution(pair: physics.Pair, spring: LinearSpring) -> float:

@@ -181,7 +181,8 @@ def spring_record(point: Point, youngs_pa: float) -> dict[str, Any]:
         paper = contact_law.paper_pair_kn_n_m(mean.radius_a_m, mean.radius_b_m, m.youngs_modulus_pa)
         out["paper_kn_fraction"] = float(kn / paper)
     if n.contact_law == "linear_paper":
-        out["spring"] = contact_law.linear_spring(youngs_pa, mean, m.restitution_coefficient).as_record()
+        out["spring"] = contact_law.linear_spring(youngs_pa, mean, m.restitution_coefficient, m.tangential_stiffness,
+                                                  m.tangential_damping).as_record()
         sizes = contact_law.size_quantiles_m(g.diameter_mean_m, g.diameter_std_m, g.truncation_sigma)
         out["pair_error"] = contact_law.pair_error(sizes, g.density_kg_m3, youngs_pa, m.restitution_coefficient,
                                                    g.diameter_mean_m).as_record()
@@ -270,11 +271,15 @@ def _spring_problems(point: Point, num: DerivedNumerics) -> list[str]:
 
 
 def _law_problems(point: Point) -> list[str]:
-    """The paper's linear law is a spring per metre of thickness: it means something for disks only."""
+    """The paper's linear law is a spring per metre of thickness: it means something for disks only; and
+    only its deck can be given a tangential dashpot of its own."""
     if point.numerics.contact_law == "linear_paper" and point.shortcuts.geometry != "disks":
         return ["numerics.contact_law: linear_paper is the paper's spring per metre of thickness of 2D disks; "
                 f"use it with shortcuts.geometry: disks (this point is {point.shortcuts.geometry}), or "
                 "contact_law: hooke"]
+    if point.material.tangential_damping == "critical" and point.numerics.contact_law != "linear_paper":
+        return ["material.tangential_damping: critical needs numerics.contact_law: linear_paper (LIGGGHTS hooke "
+                "derives gamma_t from the restitution coefficient); with hooke use normal or off"]
     return []
 
 

@@ -135,7 +135,10 @@ def contact_context(point: PointLike, num: DerivedNumerics) -> dict[str, Any]:
         "friction_coefficient": m.friction_coefficient,
         "characteristic_velocity_m_s": num.characteristic_velocity_m_s,
         "hard_particles": num.hard_particles,
+        "tangential_stiffness": m.tangential_stiffness,
+        "tangential_damping": m.tangential_damping,
     }
+
 
 
 def capillary_context(point: PointLike) -> dict[str, Any] | None:

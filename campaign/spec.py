@@ -117,6 +117,20 @@ class Material(Section):
     restitution_coefficient: axis(Num, gt=0, le=1) = Field(
         0.9, description="normal restitution of a binary collision (sets the dashpot)"
     )
+    tangential_stiffness: Literal["equal", "two_sevenths"] = Field(
+        "equal",
+        description="k_t/k_n: equal, LIGGGHTS hooke's own k_t = k_n; two_sevenths, k_t = 2/7 k_n (hooke's "
+        "ktToKnUser on; on the linear law, the deck's k_t), the ratio at which a sphere's tangential and "
+        "normal contact oscillations share one period. The paper's k_t = k_n/(lambda nu) names an empirical "
+        "lambda without a value",
+    )
+    tangential_damping: Literal["normal", "off", "critical"] = Field(
+        "normal",
+        description="the tangential dashpot: normal, gamma_t = gamma_n (hooke's default, a damping ratio of "
+        "0.034 at e = 0.9); off, none (hooke's tangential_damping off); critical, gamma_t = 2 sqrt(m_eff k_t), "
+        "the paper's formulas, about 30 times hooke's at e = 0.9: numerics.contact_law linear_paper only "
+        "(hooke derives gamma_t from e and cannot be given one)",
+    )
 
 
 LOOSE_PACKING_VERSIONS = (1,)

@@ -48,6 +48,15 @@ screen:
     liquid.model:
       levels: [easo, washino]
       source: "the two capillary laws LIGGGHTS 3.8.0 has (bridge on contact, or on approach within S_c)"
+    material.tangential_stiffness:
+      levels: [equal, two_sevenths]
+      source: "the paper's k_t = k_n/(lambda nu) names an empirical lambda without a value; LIGGGHTS hooke's k_t = k_n against its ktToKnUser 2/7"
+    material.tangential_damping:
+      levels: [normal, "off"]
+      source: "the paper's tangential dashpot is critical (its formulas), about 30 times hooke's gamma_t = gamma_n; hooke cannot be given a critical one, so hooke's own against none brackets it from below"
+    impact.t_end_s:
+      levels: [0.05, 0.15]
+      source: "when V_ej and P are read: 0.05 s in the paper's method, 0.15 s in every figure caption"
     bed.wet_preparation:
       levels: [relax_dry, drop_wet]
       source: "the paper's 'stable under gravity and cohesive forces' read as the dry bed wetted, or as a wet drop"
