@@ -133,8 +133,7 @@ impact deck, so the hooke/stiffness block under test is the one the campaign ren
 
 def collide_disks(workdir, point: dict, d_a_m: float, d_b_m: float, speed_m_s: float = 0.5) -> float:
     """The restitution LIGGGHTS gives two disks of these diameters meeting head-on."""
-    from campaign.process import run_liggghts
-    from campaign.render import base_context, environment
+    from campaign.render import base_context
 
     num = derive_numerics(point)
     contact_m, length_m = (d_a_m + d_b_m) / 2, 20 * d_b_m
@@ -145,13 +144,22 @@ def collide_disks(workdir, point: dict, d_a_m: float, d_b_m: float, speed_m_s: f
                xb_m=length_m / 2 + contact_m / 2 + gap_m / 2, da_m=d_a_m, db_m=d_b_m, speed_m_s=speed_m_s,
                density_kg_m3=point["grains"]["density_kg_m3"],
                steps=int((gap_m / (2 * speed_m_s) + 5 * num.contact_time_min_s * 3) / num.timestep_s))
+    va, vb = run_two_disks(workdir, COLLISION_2D, ctx)
+    return (vb - va) / (2 * speed_m_s)  # they met at -2 speed_m_s
+
+
+def run_two_disks(workdir, template: str, ctx: dict) -> tuple[float, float]:
+    """Render a two-disk deck, run it, and read the two numbers its RESULT line prints."""
+    from campaign.process import run_liggghts
+    from campaign.render import environment
+
     workdir.mkdir(parents=True, exist_ok=True)
-    (workdir / "in.collision").write_text(environment().from_string(COLLISION_2D).render(**ctx))
+    (workdir / "in.collision").write_text(environment().from_string(template).render(**ctx))
     result = run_liggghts(workdir, "in.collision")
     assert result.error is None, result.error
     line = next(x for x in (workdir / "log.liggghts").read_text().splitlines() if x.startswith("RESULT"))
-    va, vb = (float(v) for v in line.split()[1:])
-    return (vb - va) / (2 * speed_m_s)  # they met at -2 speed_m_s
+    a, b = (float(v) for v in line.split()[1:])
+    return a, b
 
 
 @pytest.mark.liggghts

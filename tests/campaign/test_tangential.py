@@ -13,7 +13,7 @@ from campaign.plan import make_plan
 from campaign.render import impact_context, render
 from campaign.spec import parse_sweep
 
-from .test_contact_law import COLLISION_2D, linear_disks
+from .test_contact_law import COLLISION_2D, linear_disks, run_two_disks
 
 OBLIQUE_2D = COLLISION_2D.replace(
     "vx {{ speed_m_s | num }}\n", "vx {{ speed_m_s | num }} vy {{ 0.2 * speed_m_s }}\n").replace(
@@ -62,8 +62,7 @@ def test_a_critical_tangential_dashpot_on_hooke_is_refused_naming_the_field(swee
 
 def oblique(workdir, point: dict) -> tuple[float, float]:
     """(tangential speed, spin) of disk 1 after the oblique collision, on the campaign's contact partial."""
-    from campaign.process import run_liggghts
-    from campaign.render import base_context, environment
+    from campaign.render import base_context
 
     num = derive_numerics(point)
     d, speed = 2.5e-4, 0.5
@@ -72,13 +71,7 @@ def oblique(workdir, point: dict) -> tuple[float, float]:
     ctx.update(length_m=20 * d, height_m=10 * d, y_m=5 * d, xa_m=10 * d - 0.6 * d, xb_m=10 * d + 0.6 * d, da_m=d,
                db_m=d, speed_m_s=speed, density_kg_m3=2650.0,
                steps=int((0.2 * d / (2 * speed) + 15 * num.contact_time_min_s) / num.timestep_s))
-    workdir.mkdir(parents=True, exist_ok=True)
-    (workdir / "in.collision").write_text(environment().from_string(OBLIQUE_2D).render(**ctx))
-    result = run_liggghts(workdir, "in.collision")
-    assert result.error is None, result.error
-    line = next(x for x in (workdir / "log.liggghts").read_text().splitlines() if x.startswith("RESULT"))
-    vt, spin = (float(v) for v in line.split()[1:])
-    return vt, spin
+    return run_two_disks(workdir, OBLIQUE_2D, ctx)
 
 
 @pytest.mark.liggghts
