@@ -29,6 +29,9 @@ impact:
 liquid:
   moisture: [0, 0.03]
 
+shortcuts:
+  sleep_after_impact_s: null     # every grain integrated to t_end: the ladder reads no shortcut's error
+
 convergence:
   faithful: kn1e-3
   rungs:

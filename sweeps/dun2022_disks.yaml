@@ -39,6 +39,9 @@ numerics:
 
 shortcuts:
   geometry: disks
-  sleep_after_impact_s: null   # sleeping grains were measured on the monolayer only
-  wet_sleep_after_impact_s: null   # the wet beds' own look needs a look to refine
-  wet_sleep_speed_m_s: null
+  # Sleeping grains as sweeps/dun2022.yaml (the look at 10 ms, below 1e-3 m/s; inherited), and the wet beds
+  # take the same look: the monolayer's sooner wet look (5 ms, 3e-3 m/s) rests on its bridges' viscous
+  # damping, which on disks is 0.009 disk weights per m/s (a bridge 1% of a disk's weight), so a wet disk bed
+  # rings as a dry one. Cost and effect on disks: docs/notebook/2026-12-24-disks-ladder.md.
+  wet_sleep_after_impact_s: null   # null: sleep_after_impact_s
+  wet_sleep_speed_m_s: null        # null: sleep_speed_m_s

@@ -1,0 +1,25 @@
+# The disks' stiffness ladder on more impact points, dry: kn1e-2 against kn1e-3 at V_in = 1, 4, 7 m/s on
+# 8 seeded impact points of the ladder's one bed (sweeps/convergence_disks.yaml: the same packing,
+# relaxed to each rung; the first 2 points are that study's, the same ids), and kn1e-4 on the same points
+# for the whole ladder. Dry only: a wet disk's e_r equals the dry one to 3 digits (a bridge is 1% of a
+# disk's weight), so the pairs go to dry impacts.
+#   campaign converge sweeps/convergence_disks_dry.yaml -j 2
+# Sized by the spread of that study's pairs (docs/notebook/2026-12-24-disks-ladder.md): a 5% change of
+# e_r needs about 20 points; 8 are what this session's CPU allowed.
+extends: convergence_disks.yaml
+name: convergence_disks_dry
+description: the disks' stiffness ladder (1e-4, 1e-3, 1e-2 of the paper's k_n), dry, 8 impact points, V_in 1, 4, 7 m/s
+
+impact:
+  repeats: 8
+
+liquid:
+  moisture: [0]
+
+convergence:
+  faithful: kn1e-3
+  rungs:
+    - {name: kn1e-3, settings: {numerics.reduced_youngs_modulus_pa: 7.0e7, bed.relax_velocity_m_s: 3.0e-4}}
+    - {name: kn1e-4, settings: {numerics.reduced_youngs_modulus_pa: 7.0e6}}
+    - {name: kn1e-2, compare_to: kn1e-3,
+       settings: {numerics.reduced_youngs_modulus_pa: 7.0e8, bed.relax_velocity_m_s: 3.0e-4}}
