@@ -5,7 +5,7 @@
 # disk's weight), so the pairs go to dry impacts.
 #   campaign converge sweeps/convergence_disks_dry.yaml -j 2
 # Sized by the spread of that study's pairs (docs/notebook/2026-12-24-disks-ladder.md): a 5% change of
-# e_r needs about 20 points; 8 are what this session's CPU allowed.
+# e_r needs about 30 points (a point spread of 9% of the mean); 8 are what this session's CPU allowed.
 extends: convergence_disks.yaml
 name: convergence_disks_dry
 description: the disks' stiffness ladder (1e-4, 1e-3, 1e-2 of the paper's k_n), dry, 8 impact points, V_in 1, 4, 7 m/s
@@ -23,3 +23,8 @@ convergence:
     - {name: kn1e-4, settings: {numerics.reduced_youngs_modulus_pa: 7.0e6}}
     - {name: kn1e-2, compare_to: kn1e-3,
        settings: {numerics.reduced_youngs_modulus_pa: 7.0e8, bed.relax_velocity_m_s: 3.0e-4}}
+    # the disks regime's sleeping grains (sweeps/dun2022_disks.yaml: the look at 10 ms, below 1e-3 m/s) on
+    # the same points at V_in 1 and 7 m/s: the campaign's own impacts (sweeps/dun2022_disks_reduced.yaml,
+    # the same ids), their cost and effect against every grain integrated
+    - {name: kn1e-3-sleep, like: kn1e-3, compare_to: kn1e-3,
+       settings: {shortcuts.sleep_after_impact_s: 0.01, impact.incident_velocity_m_s: [1, 7]}}
