@@ -6,6 +6,8 @@
 #   campaign converge sweeps/convergence_disks_dry.yaml -j 2
 # Sized by the spread of that study's pairs (docs/notebook/2026-12-24-disks-ladder.md): a 5% change of
 # e_r needs about 30 points (a point spread of 9% of the mean); 8 are what this session's CPU allowed.
+# Result: kn1e-2 against kn1e-3 e_r -0.2 +- 1.6%, N_ej +0.8 +- 5.0%, V_ej at launch -3.0 +- 7.3% (24 pairs
+# on 8 points): the ladder has converged at 1e-3 for those three; the point spread of e_r turned out 3.1%.
 extends: convergence_disks.yaml
 name: convergence_disks_dry
 description: the disks' stiffness ladder (1e-4, 1e-3, 1e-2 of the paper's k_n), dry, 8 impact points, V_in 1, 4, 7 m/s

@@ -5,15 +5,14 @@
 # masses, energies and forces per metre of thickness; a liquid bridge is about 1% of a disk's weight
 # (Bond number ~0.012, recorded in each statepoint) instead of ~79 for spheres.
 #
-# Stiffness: 1e-3 of the paper's k_n (E 7e7 Pa: k_n 3.5e7 N/m for the mean pair against 3.5e10), the
-# stiffest rung the disks' paired ladder ran on every impact (sweeps/convergence_disks.yaml;
-# docs/notebook/2026-12-24-disks-contact-law.md). It is NOT shown converged: 1e-4 lowers e_r by 6.3 +-
-# 4.7% against 1e-3 (12 pairs on 2 impact points), and at 7 m/s 1e-2 raises e_r on one of the two points
-# by 9.6% again (0.620, 0.712, 0.780 at 1e-4, 1e-3, 1e-2; the other point within 2%): on that point e_r
-# rose at each tenfold stiffening, and where it stops is not known. The overlap policy (the
-# monolayer's 10% of <d>) is not enough on disks. Two mean disks at 7 m/s overlap 0.038 <d> at 1e-3
-# (`campaign run sweeps/dun2022_disks.yaml --dry-run`); 1e-2 costs 2.8-3.0x its CPU
-# per impact at 7 m/s.
+# Stiffness: 1e-3 of the paper's k_n (E 7e7 Pa: k_n 3.5e7 N/m for the mean pair against 3.5e10). The disks'
+# ladder HAS CONVERGED at this rung for e_r, N_ej and V_ej at launch (sweeps/convergence_disks_dry.yaml,
+# 24 dry pairs on 8 impact points, V_in 1, 4, 7 m/s; docs/notebook/2026-12-24-disks-ladder.md): 1e-2 of
+# the paper's k_n against 1e-3 gives e_r -0.2 +- 1.6%, N_ej +0.8 +- 5.0%, V_ej at launch -3.0 +- 7.3%
+# (over the 8 points: +-2.6%, +-7.5%, +-8.5%), P, E_end and the excavated area within their intervals;
+# the contact forces under the crater are not decided. 1e-4 is rejected (N_ej -13.0 +- 10.2%). One point
+# of 8 still moves (its e_r 0.712 at 1e-3, 0.780 at 1e-2 at 7 m/s). Two mean disks at 7 m/s overlap
+# 0.038 <d> (`campaign run sweeps/dun2022_disks.yaml --dry-run`); 1e-2 costs 2.9x its CPU per dry impact.
 # The paper's own k_n needs dt ~1.6e-8 s, 10x shorter than 1e-2's (by that ratio, not run: ~8 and ~24 CPU
 # minutes per dry and wet impact with these cost cuts). One k_n stands for every
 # pair (one atom type): over a settled bed's 8718 contacts it is 12% stiffer than each pair's own on
@@ -22,7 +21,7 @@
 # E = 70 GPa: sweeps/dun2022_disks_hooke.yaml.
 extends: dun2022.yaml
 name: dun2022_disks
-description: the paper's 280-impact campaign as 2D disks under its linear contact law at 1e-3 of its k_n (3.5e7 N/m)
+description: the paper's 280-impact campaign as 2D disks under its linear contact law at 1e-3 of its k_n (3.5e7 N/m; the ladder converged there for e_r, N_ej, V_ej)
 
 bed:
   # dropped and cooled at 1e-4 of the paper's k_n, relaxed from there to the impact's spring
@@ -42,6 +41,10 @@ shortcuts:
   # Sleeping grains as sweeps/dun2022.yaml (the look at 10 ms, below 1e-3 m/s; inherited), and the wet beds
   # take the same look: the monolayer's sooner wet look (5 ms, 3e-3 m/s) rests on its bridges' viscous
   # damping, which on disks is 0.009 disk weights per m/s (a bridge 1% of a disk's weight), so a wet disk bed
-  # rings as a dry one. Cost and effect on disks: docs/notebook/2026-12-24-disks-ladder.md.
+  # rings as a dry one. Measured on disks (16 dry pairs on 8 points at V_in 1 and 7 m/s, the ladder's rung
+  # kn1e-3-sleep): 1.8x cheaper per dry impact; e_r identical, N_ej -0.8 +- 2.0%, V_ej at launch +1.7 +-
+  # 3.5%, E_end +0.3 +- 0.4%, excavated area -4.5 +- 5.0%; the dry contact forces are not kept (compression
+  # under the crater +609 +- 850%: the bed still rings at 10 ms). Wet: 4 pairs, identical in 3, one impact's
+  # 2 late ejecta lost. docs/notebook/2026-12-24-disks-ladder.md.
   wet_sleep_after_impact_s: null   # null: sleep_after_impact_s
   wet_sleep_speed_m_s: null        # null: sleep_speed_m_s
