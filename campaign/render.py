@@ -167,8 +167,18 @@ def base_context(point: PointLike, num: DerivedNumerics, run_id: str) -> dict[st
 
 
 def _cooling_loop(point: Point, dt: float, chunk_s: float) -> dict[str, Any]:
-    return {"chunk_steps": steps_for(chunk_s, dt),
+    """One settling loop: steps between two checks, how many checks fit bed.settle_max_time_s, and the
+    checks' interval, s (what a mean speed over it divides the displacement by)."""
+    steps = steps_for(chunk_s, dt)
+    return {"chunk_steps": steps, "chunk_s": steps * dt,
             "max_chunks": max(1, math.ceil(point.bed.settle_max_time_s / chunk_s))}
+
+
+def rest_measure(point: PointLike) -> str:
+    """What a bed's settling checks compare with its rest speed (spec.REST_MEASURES): a wet bed's
+    bed.wet_rest_measure; a dry bed's is always the speed at the check."""
+    point = as_point(point)
+    return point.bed.wet_rest_measure if point.wet else "speed"
 
 
 def bed_context(point: PointLike, run_id: str, seed: int, parent_point: PointLike | None = None,
@@ -204,6 +214,7 @@ def bed_context(point: PointLike, run_id: str, seed: int, parent_point: PointLik
             **_cooling_loop(point, dt, min(SETTLE_CHUNK_S, cooling_time)),
             "drop_steps": steps_for(drop_time_s(point), dt),
             "relax_from_parent": relax,
+            "rest_measure": rest_measure(point),
             "preparation": b.preparation,
             "density_kg_m3": g.density_kg_m3,
             "stiffness_stages": stages,

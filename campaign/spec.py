@@ -125,6 +125,10 @@ LOOSE_PACKING_VERSIONS = (1,)
 BED_PREPARATIONS = ("drop", "deposit")
 """How a base bed is made: dropped from its loose packing, or deposited grain by grain (bed.preparation)."""
 
+REST_MEASURES = ("speed", "mean_speed")
+"""What a wet bed's settling checks compare with the rest speed (bed.wet_rest_measure): each grain's speed
+at the check, or its mean speed over the check's interval (displacement / interval)."""
+
 ID_NEUTRAL_VALUES = {("bed", "loose_packing_version"): 1, ("bed", "preparation"): "drop"}
 """Settings whose run ids leave out this value rather than their default: the value every workspace's
 ids were made with before the setting existed, which a later default must not take over."""
@@ -221,6 +225,19 @@ class Bed(Section):
         description="relax_dry: a wet bed is the dry bed of the same seed, wetted and cooled again under "
         "cohesion (same packing at every w, so moisture is compared on the same grains); drop_wet: "
         "the loose packing is dropped and settled wet",
+        json_schema_extra=roles(WET_ONLY),
+    )
+    wet_rest_measure: Literal[REST_MEASURES] = Field(
+        "speed",
+        description="what a wet bed's settling checks hold below the rest speed (wet_relax_velocity_m_s, "
+        "relax_velocity_m_s or settle_velocity_m_s), m/s: speed, every grain's speed at the check's last step; "
+        "mean_speed, every grain's displacement over the check's interval (bed.relax_cooling_time_s or "
+        "cooling_time_s, at most 1 ms) divided by that interval. washino's capillary force jumps at contact "
+        "(about x2 for the paper's bridge volume: its touching branch leaves out the filling-angle term), "
+        "and a contact whose separating load falls between the two branches never comes to rest: it "
+        "oscillates across contact within +-3 nm at up to 1e-3 m/s, whatever the time step "
+        "(docs/notebook/2026-12-24-washino.md), so speed never passes where mean_speed does. The dry beds "
+        "keep speed",
         json_schema_extra=roles(WET_ONLY),
     )
     loose_packing_version: Literal[LOOSE_PACKING_VERSIONS] = Field(
