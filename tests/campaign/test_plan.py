@@ -125,6 +125,7 @@ def test_roles_declared_on_the_fields_give_the_planners_lists():
     from campaign import plan, spec
 
     assert set(plan.DRY_UNUSED_FIELDS) == {("bed", "wet_preparation"), ("bed", "wet_relax_velocity_m_s"),
+                                          ("bed", "wet_rest_measure"),
                                           ("shortcuts", "wet_sleep_after_impact_s"), ("shortcuts", "wet_sleep_speed_m_s")}
     assert plan.BED_SECTIONS == ("grains", "material", "bed", "liquid", "numerics", "shortcuts")
     assert plan.BED_EXCLUDED_FIELDS == {
@@ -133,8 +134,8 @@ def test_roles_declared_on_the_fields_give_the_planners_lists():
                                      "flight", "sleep_after_impact_s", "sleep_speed_m_s", "sleep_again_every_s",
                                      "wet_sleep_after_impact_s", "wet_sleep_speed_m_s"))}
     assert plan.RUN_EXCLUDED_FIELDS == {("impact", "repeats")} and plan.RUN_EXCLUDED_SECTIONS == {"analysis"}
-    assert set(plan.BASE_BED_UNUSED_FIELDS) == {"wet_preparation", "wet_relax_velocity_m_s", "relax_cooling_time_s",
-                                                "relax_velocity_m_s", "relax_timestep_fraction"}
+    assert set(plan.BASE_BED_UNUSED_FIELDS) == {"wet_preparation", "wet_relax_velocity_m_s", "wet_rest_measure",
+                                                "relax_cooling_time_s", "relax_velocity_m_s", "relax_timestep_fraction"}
     assert set(spec.RUNG_PHYSICAL_AXES) == {"impact.incident_velocity_m_s", "liquid.moisture", "impact.repeats"}
     assert set(spec.RUNG_BED_FIELDS) == {
         "settle_youngs_modulus_pa", "settle_characteristic_velocity_m_s", "settle_timestep_fraction",
