@@ -15,91 +15,40 @@ import re
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from analysis.washino_jump import ContactJump, contact_jump, limit_filling_angle_rad
 from campaign.derive import derive_numerics
 from campaign.plan import make_plan
-from campaign.process import run_liggghts
-from campaign.render import base_context, bed_context, environment, render, rest_measure
-from campaign.spec import load_sweep, parse_sweep
+from campaign.render import bed_context, render, rest_measure
+from campaign.spec import parse_sweep
 from campaign.sweepfile import read_sweep_file
+from studies.washino_trap import mean_pair_jump, oscillation, pair_context, run_pair_deck, wet_point
 
 from ..conftest import SWEEPS
 
-PAIR_DECK = """{% from "partials/rest_check.j2" import rest_setup, rest_loop with context %}
-{% include "partials/header.j2" %}
-region box block 0.0 {{ length_m | num }} -{{ diameter_m | num }} {{ diameter_m | num }} 0.0 {{ (2 * z_m) | num }} units box
-create_box 1 box
-{% include "partials/contact.j2" %}
-{% for pair in pairs %}
-create_atoms 1 single {{ pair.x_m | num }} 0.0 {{ z_m | num }} units box
-create_atoms 1 single {{ (pair.x_m + pair.centres_m) | num }} 0.0 {{ z_m | num }} units box
-{% endfor %}
-set group all diameter {{ diameter_m | num }} density {{ density_kg_m3 | num }}
-{% include "partials/liquid_state.j2" %}
-unfix gravi
-{% for pair in pairs %}
-group mover{{ loop.index }} id {{ 2 * loop.index }}
-fix pull{{ loop.index }} mover{{ loop.index }} addforce {{ pair.load_n | num }} 0.0 0.0
-{% endfor %}
-group movers union{% for pair in pairs %} mover{{ loop.index }}{% endfor %}
-
-fix integr movers nve/sphere
-{{ rest_setup() }}thermo_style custom step atoms c_vmaxc{% if settle.rest_measure == "mean_speed" %} c_vmeanc{% endif %}
-
-thermo {{ settle.chunk_steps }}
-{{ rest_loop("quiet", "quieting", "settled", settle) }}
-print "CAMPAIGN_SETTLED"
-jump SELF end
-label unsettled
-print "CAMPAIGN_UNSETTLED"
-label end
-"""
-
 REST_SPEED_M_S = 3.0e-4
-"""The washino sweep's bed.wet_relax_velocity_m_s."""
-
-
-def _wet_point() -> dict:
-    plan = make_plan(load_sweep(SWEEPS / "bond_scan_washino_paper.yaml"))
-    return next(b for b in plan.beds if b.point["liquid"].get("moisture", 0) > 0).point
-
-
-def _band(point: dict) -> ContactJump:
-    r = point["grains"]["diameter_mean_m"] / 2
-    ctx = base_context(point, derive_numerics(point), "band")
-    volume = 0.4 / 3 * math.pi * 2 * r**3
-    return contact_jump(r, r, volume, ctx["capillary"]["surface_tension_n_m"])
+"""The Bond scan's bed.wet_relax_velocity_m_s."""
 
 
 def _settles(tmp_path: Path, measure: str, loads_n: list[float]) -> bool:
-    """Whether pairs of mean grains, one held, the other pulled apart by each load (N), pass the rest
-    check within 40 checks. Several pairs at different loads oscillate out of phase, so the speed check
-    cannot pass by catching every one at a turning point."""
-    point = _wet_point()
-    num = derive_numerics(point)
-    ctx = base_context(point, num, "washino_pair")
-    d = point["grains"]["diameter_mean_m"]
+    """Whether pairs of mean grains, one held, the other pulled apart by each load (N), pass the bed deck's
+    rest check within 40 checks. Several pairs at different loads oscillate out of phase, so the speed
+    check cannot pass by catching every one at a turning point."""
+    point = wet_point()
     steps = 372
-    # each pair starts at its own overlap (1e-5 to 1e-4 <d>), so their oscillations are out of phase
-    pairs = [{"x_m": (2 + 4 * i) * d, "load_n": load, "centres_m": d * (1 - 1e-5 * (1 + 9 * i / len(loads_n)))}
-             for i, load in enumerate(loads_n)]
-    ctx.update(length_m=(4 * len(pairs) + 2) * d, diameter_m=d, z_m=10 * d, pairs=pairs,
-               density_kg_m3=point["grains"]["density_kg_m3"],
-               settle={"rest_measure": measure, "velocity_m_s": REST_SPEED_M_S, "chunk_steps": steps,
-                       "chunk_s": steps * num.timestep_s, "max_chunks": 40})
-    tmp_path.mkdir(parents=True, exist_ok=True)
-    (tmp_path / "in.pair").write_text(environment().from_string(PAIR_DECK).render(**ctx))
-    result = run_liggghts(tmp_path, "in.pair")
-    assert result.error is None, result.error
+    dt = derive_numerics(point).timestep_s
+    settle = {"rest_measure": measure, "velocity_m_s": REST_SPEED_M_S, "chunk_steps": steps,
+              "chunk_s": steps * dt, "max_chunks": 40}
+    run_pair_deck(tmp_path, pair_context(point, loads_n, settle=settle))
     out = (tmp_path / "stdout.txt").read_text()
     assert ("CAMPAIGN_SETTLED" in out) != ("CAMPAIGN_UNSETTLED" in out), out[-2000:]
     return "CAMPAIGN_SETTLED" in out
 
 
 def test_the_paper_bridge_pulls_twice_as_hard_just_apart_as_touching():
-    band = _band(_wet_point())
+    band = mean_pair_jump(wet_point())
     assert band.apart_n / band.touching_n == pytest.approx(1.98, abs=0.01)
     r = 1.25e-4
     assert limit_filling_angle_rad(r, r, 0.4 / 3 * math.pi * 2 * r**3) == pytest.approx(1.437, abs=1e-3)
@@ -116,7 +65,7 @@ def test_only_a_load_between_the_two_pulls_is_trapped():
 
 @pytest.mark.liggghts
 def test_a_trapped_contact_never_rests_by_speed_but_does_by_mean_speed(tmp_path):
-    band = _band(_wet_point())
+    band = mean_pair_jump(wet_point())
     trapped = [band.touching_n + share * (band.apart_n - band.touching_n) for share in np.linspace(0.1, 0.9, 12)]
     assert all(band.traps(load) for load in trapped)
     assert not _settles(tmp_path / "speed", "speed", trapped)
@@ -125,7 +74,7 @@ def test_a_trapped_contact_never_rests_by_speed_but_does_by_mean_speed(tmp_path)
 
 @pytest.mark.liggghts
 def test_below_the_band_the_pair_rests_and_above_it_moves_away(tmp_path):
-    band = _band(_wet_point())
+    band = mean_pair_jump(wet_point())
     assert _settles(tmp_path / "below", "speed", [band.touching_n / 2])
     assert _settles(tmp_path / "below_mean", "mean_speed", [band.touching_n / 2])
     assert not _settles(tmp_path / "above", "mean_speed", [1.5 * band.apart_n])
@@ -138,7 +87,7 @@ def _washino_sweep(**bed) -> dict:
 
 
 def test_mean_speed_changes_the_wet_beds_checks_and_ids_and_no_dry_bed():
-    base = make_plan(parse_sweep(_washino_sweep()))
+    base = make_plan(parse_sweep(_washino_sweep(wet_rest_measure="speed")))
     mean = make_plan(parse_sweep(_washino_sweep(wet_rest_measure="mean_speed")))
     dry = {b.id for b in base.beds if not b.settings.wet}
     assert dry == {b.id for b in mean.beds if not b.settings.wet}
@@ -151,3 +100,42 @@ def test_mean_speed_changes_the_wet_beds_checks_and_ids_and_no_dry_bed():
             # every check re-makes the displacement and compares the mean speed, none the speed
             assert deck.count("uncompute rest_disp") == deck.count("run ") - 1
             assert not re.search(r'if "\$\{vmax\}', deck)
+
+
+def test_oscillation_reads_the_late_steps_of_a_per_step_log():
+    log = "Step v_gap v_v2\n" + "".join(f"{s} {g} {v}\n" for s, g, v in
+                                         [(1, -5e-9, 3e-3), (2, 1e-9, -1e-3), (3, -1e-9, 5e-4), (4, 2e-9, -2e-4)])
+    late = oscillation(log + "Loop time of 0.1\n", after_step=1)
+    assert late == {"max_speed_m_s": 1e-3, "gap_min_m": -1e-9, "gap_max_m": 2e-9, "share_apart": 2 / 3}
+
+
+def test_trapped_contacts_and_creep_on_constructed_grains():
+    from studies.washino_trap import creep, trap_summary
+
+    atoms = pd.DataFrame({"id": [1, 2, 3, 4], "x": [0.0, 1e-3, 2e-3, 3e-3], "z": [0.0] * 4,
+                          "vx": [1e-3, 0.0, 2e-5, 0.0], "vz": [0.0] * 4})
+    zero = {"ftx": 0.0, "fty": 0.0}
+    pairs = pd.DataFrame([{"id1": 1, "id2": 2, "delta": 1e-9, "ftz": 1e-8, **zero},     # caught at contact
+                          {"id1": 2, "id2": 3, "delta": 3e-8, "ftz": 2e-6, **zero},     # resting contact
+                          {"id1": 3, "id2": 4, "delta": -2e-5, "ftz": 0.0, **zero}])    # bridge apart
+    s = trap_summary(atoms, pairs, rest_speed_m_s=3e-4)
+    assert (s["trapped contacts"], s["grains in a trapped contact"], s["bridges apart"]) == (1, 2, 1)
+    assert (s["grains faster than rest"], s["of them in a trapped contact"]) == (1, 1)
+    assert s["median |F_t| trapped contacts (N)"] == 1e-8 and s["median |F_t| other contacts (N)"] == 2e-6
+    later = atoms.assign(x=atoms.x + [0.0, 1e-6, 0.0, -0.01 + 1e-7])  # grain 4 crosses the periodic end
+    c = creep(atoms, later, interval_s=1e-3, length_m=0.01, rest_speed_m_s=3e-4)
+    assert c["grains above rest"] == 1 and c["largest mean speed (m/s)"] == pytest.approx(1e-3)
+
+
+def test_the_diagnostic_deck_keeps_the_bed_setup_and_refuses_a_dry_deck():
+    from studies.washino_trap import diag_deck
+
+    plan = make_plan(parse_sweep(_washino_sweep(wet_rest_measure="mean_speed")))
+    wet = next(b for b in plan.beds if b.settings.wet)
+    deck = render("bed.in.j2", bed_context(**wet.deck_inputs()))
+    diag = diag_deck(deck, cool_steps=100, chunk_steps=10, dump_every=10, dump_chunks=2)
+    assert diag.startswith(deck.partition("# the liquid: every grain")[0].partition("pair_coeff * *")[0])
+    assert diag.index("compute pgl") < diag.index("run 0") and "run 20\n" in diag
+    dry = render("bed.in.j2", bed_context(**next(b for b in plan.beds if not b.settings.wet).deck_inputs()))
+    with pytest.raises(ValueError, match="not a wet bed deck"):
+        diag_deck(dry, 100, 10, 10, 2)

@@ -1,0 +1,268 @@
+"""Why a washino wet bed of the paper's bridge volume does not come to rest, measured on the binary.
+
+Two scenes, both rendered from the tool's own partials (header, contact, liquid_state, rest_check):
+
+- `pair`: pairs of mean grains of the washino sweep's wet point, one grain held, the other pulled apart by
+  a constant load inside washino's force jump at contact (analysis/washino_jump.py). It prints, per
+  variant (time step, restitution, viscosity, min_separation_ratio), the largest speed and the gap range
+  over the last steps: a pair caught in the jump oscillates across contact and never rests.
+- `bed`: a wet bed's own deck (a workspace's beds/<id>/in.bed with its parent.data), cooled as the deck
+  does, then dumped (grains and pair forces) for a stretch. It prints how many contacts sit within a few nm
+  of contact (caught in the jump), their tangential force against the other contacts', which grains move
+  faster than the rest speed, and which creep (mean speed over a check above it).
+
+    python -m studies.washino_trap pair runs/diag/pair_study
+    python -m studies.washino_trap bed runs/washino/beds/<wet bed id> runs/diag/bed_study
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import shutil
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from analysis.dumps import pair_gran_local_columns, read_dump, read_local_dump
+from analysis.washino_jump import ContactJump, contact_jump
+
+TRAPPED_GAP_M = 2e-9
+"""A contact within this of zero overlap (either side) counts as caught in the jump: the pair scene's
+oscillation stays within +-3 nm, a resting contact of the bed overlaps by 2.7e-8 m (median)."""
+
+PAIR_DECK = """{% from "partials/rest_check.j2" import rest_setup, rest_loop with context %}
+{% include "partials/header.j2" %}
+region box block 0.0 {{ length_m | num }} -{{ diameter_m | num }} {{ diameter_m | num }} 0.0 {{ (2 * z_m) | num }} units box
+create_box 1 box
+{% include "partials/contact.j2" %}
+{% for pair in pairs %}
+create_atoms 1 single {{ pair.x_m | num }} 0.0 {{ z_m | num }} units box
+create_atoms 1 single {{ (pair.x_m + pair.centres_m) | num }} 0.0 {{ z_m | num }} units box
+{% endfor %}
+set group all diameter {{ diameter_m | num }} density {{ density_kg_m3 | num }}
+{% include "partials/liquid_state.j2" %}
+unfix gravi
+{% for pair in pairs %}
+group mover{{ loop.index }} id {{ 2 * loop.index }}
+fix pull{{ loop.index }} mover{{ loop.index }} addforce {{ pair.load_n | num }} 0.0 0.0
+{% endfor %}
+group movers union{% for pair in pairs %} mover{{ loop.index }}{% endfor %}
+
+fix integr movers nve/sphere
+{% if settle %}
+{{ rest_setup() }}thermo_style custom step atoms c_vmaxc{% if settle.rest_measure == "mean_speed" %} c_vmeanc{% endif %}
+
+thermo {{ settle.chunk_steps }}
+{{ rest_loop("quiet", "quieting", "settled", settle) }}
+print "CAMPAIGN_SETTLED"
+jump SELF end
+label unsettled
+print "CAMPAIGN_UNSETTLED"
+label end
+{% else %}
+variable gap equal x[2]-x[1]-{{ diameter_m | num }}
+variable v2 equal vx[2]
+thermo_style custom step v_gap v_v2
+thermo 1
+run {{ steps }}
+{% endif %}
+"""
+"""Pairs of mean grains in a row, one held and one pulled apart by its load each; with `settle`, the bed
+deck's rest checks; without, `steps` steps with the first pair's gap and speed at every step."""
+
+
+def wet_point() -> dict[str, Any]:
+    """The washino sweep's first wet bed's point (the paper's bridge, gamma = 0.025 N/m)."""
+    from campaign.plan import make_plan
+    from campaign.spec import load_sweep
+
+    sweeps = Path(__file__).resolve().parent.parent / "sweeps"
+    plan = make_plan(load_sweep(sweeps / "bond_scan_washino_paper.yaml"))
+    return next(b for b in plan.beds if b.point["liquid"].get("moisture", 0) > 0).point
+
+
+def mean_pair_jump(point: dict[str, Any]) -> ContactJump:
+    """washino's two pulls at contact on two mean grains of this point, with the paper's bridge, N."""
+    from campaign.liquid import capillary_block
+
+    r = point["grains"]["diameter_mean_m"] / 2
+    block = capillary_block(point)
+    return contact_jump(r, r, 0.4 / 3 * math.pi * 2 * r**3, block.surface_tension_n_m)
+
+
+def pair_context(point: dict[str, Any], loads_n: list[float], settle: dict | None = None,
+                 steps: int = 0, **changes: dict[str, Any]) -> dict[str, Any]:
+    """The PAIR_DECK context: one pair per load (N), each started at its own overlap (1e-5 to 1e-4 <d>) so
+    that their oscillations are out of phase; `changes` overrides blocks of the deck context (e.g.
+    numerics={"timestep_s": ...}, capillary={"viscosity_pa_s": 0.0})."""
+    from campaign.derive import derive_numerics
+    from campaign.render import base_context
+
+    ctx = base_context(point, derive_numerics(point), "washino_pair")
+    for block, values in changes.items():
+        ctx[block] = {**ctx[block], **values}
+    d = point["grains"]["diameter_mean_m"]
+    pairs = [{"x_m": (2 + 4 * i) * d, "load_n": load, "centres_m": d * (1 - 1e-5 * (1 + 9 * i / len(loads_n)))}
+             for i, load in enumerate(loads_n)]
+    ctx.update(length_m=(4 * len(pairs) + 2) * d, diameter_m=d, z_m=10 * d, pairs=pairs,
+               density_kg_m3=point["grains"]["density_kg_m3"], settle=settle, steps=steps)
+    return ctx
+
+
+def run_pair_deck(folder: Path, ctx: dict[str, Any]) -> tuple[str, float]:
+    """Render and run one pair deck in `folder`; its log text and CPU seconds."""
+    from campaign.process import run_liggghts
+    from campaign.render import environment
+
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "in.pair").write_text(environment().from_string(PAIR_DECK).render(**ctx))
+    result = run_liggghts(folder, "in.pair")
+    if result.error is not None:
+        raise RuntimeError(f"{folder}: {result.error}")
+    return (folder / "log.liggghts").read_text(), result.cpu_time_s
+
+
+def oscillation(log_text: str, after_step: int) -> dict[str, float]:
+    """From a pair deck's per-step thermo (step, gap m, speed m/s): the largest |speed| (m/s), the gap's
+    range (m) and the share of steps apart, over the steps after `after_step`."""
+    rows = [line.split() for line in log_text.splitlines()]
+    data = np.array([[float(x) for x in r] for r in rows if len(r) == 3 and r[0].isdigit()])
+    late = data[data[:, 0] > after_step]
+    return {"max_speed_m_s": float(np.abs(late[:, 2]).max()), "gap_min_m": float(late[:, 1].min()),
+            "gap_max_m": float(late[:, 1].max()), "share_apart": float((late[:, 1] > 0).mean())}
+
+
+def trap_summary(atoms: pd.DataFrame, pairs: pd.DataFrame, rest_speed_m_s: float,
+                 gap_m: float = TRAPPED_GAP_M) -> dict[str, float]:
+    """One snapshot of a wet bed: its bridges (touching: delta > 0; apart: delta < 0), the contacts within
+    gap_m of zero overlap and the grains in them, the grains faster than rest_speed_m_s and how many of them
+    are in such a contact, and the median tangential force (N) of the trapped and of the other contacts."""
+    trapped = (pairs.delta.abs() < gap_m).to_numpy()
+    touching = (pairs.delta > 0).to_numpy()
+    in_trap = set(pairs.loc[trapped, ["id1", "id2"]].to_numpy().ravel())
+    speed = np.hypot(atoms.vx, atoms.vz)
+    fast = set(atoms.id[speed > rest_speed_m_s])
+    ft = np.sqrt(pairs.ftx**2 + pairs.fty**2 + pairs.ftz**2).to_numpy()
+    return {"bridges touching": int(touching.sum()), "bridges apart": int((~touching).sum()),
+            "trapped contacts": int(trapped.sum()), "grains in a trapped contact": len(in_trap),
+            "grains": len(atoms), "grains faster than rest": len(fast),
+            "of them in a trapped contact": len(fast & in_trap),
+            "median |F_t| other contacts (N)": float(np.median(ft[touching & ~trapped])),
+            "median |F_t| trapped contacts (N)": float(np.median(ft[trapped]))}
+
+
+def creep(first: pd.DataFrame, last: pd.DataFrame, interval_s: float, length_m: float,
+          rest_speed_m_s: float) -> dict[str, float]:
+    """Each grain's mean speed between two snapshots (x periodic over length_m), m/s: the largest, how many
+    grains exceed rest_speed_m_s, and the 99th percentile displacement, m."""
+    a, b = first.sort_values("id"), last.sort_values("id")
+    dx = b.x.to_numpy() - a.x.to_numpy()
+    dx -= length_m * np.round(dx / length_m)
+    disp = np.hypot(dx, b.z.to_numpy() - a.z.to_numpy())
+    mean = disp / interval_s
+    return {"largest mean speed (m/s)": float(mean.max()), "grains above rest": int((mean > rest_speed_m_s).sum()),
+            "p99 displacement (m)": float(np.quantile(disp, 0.99))}
+
+
+PAIR_VARIANTS = {"as the bed deck": {}, "dt / 2": {"dt": 0.5}, "dt / 4": {"dt": 0.25},
+                 "restitution 0.5": {"contact": {"restitution_coefficient": 0.5}},
+                 "restitution 0.99": {"contact": {"restitution_coefficient": 0.99}},
+                 "viscosity 0": {"capillary": {"viscosity_pa_s": 0.0}},
+                 "min_separation_ratio 0.01": {"capillary": {"min_separation_ratio": 0.01}}}
+"""The variants the pair scene runs: none of them brings a caught pair to rest."""
+
+
+def pair_study(out: Path) -> str:
+    """Run every PAIR_VARIANTS on one pair at the middle of the jump (and one below it), 40,000 steps each;
+    a Markdown table of the oscillation over the last 10,000."""
+    point = wet_point()
+    jump = mean_pair_jump(point)
+    middle = (jump.touching_n + jump.apart_n) / 2
+    lines = [f"jump: touching {jump.touching_n:.4g} N, just apart {jump.apart_n:.4g} N; load {middle:.4g} N",
+             "", "| variant | load (N) | max speed (m/s) | gap (m) | share apart | CPU s |", "|---|---|---|---|---|---|"]
+    runs = [(name, middle, v) for name, v in PAIR_VARIANTS.items()] + [("below the jump", jump.touching_n / 2, {})]
+    for name, load, variant in runs:
+        variant = dict(variant)
+        scale = variant.pop("dt", 1.0)
+        ctx = pair_context(point, [load], steps=round(40_000 / scale), **variant)
+        ctx["numerics"] = {**ctx["numerics"], "timestep_s": ctx["numerics"]["timestep_s"] * scale}
+        log, cpu = run_pair_deck(out / name.replace(" ", "_").replace("/", "over"), ctx)
+        o = oscillation(log, round(30_000 / scale))
+        lines.append(f"| {name} | {load:.3g} | {o['max_speed_m_s']:.2e} | {o['gap_min_m']:.2e} .. "
+                     f"{o['gap_max_m']:.2e} | {o['share_apart']:.2f} | {cpu:.1f} |")
+    return "\n".join(lines)
+
+
+def diag_deck(bed_deck: str, cool_steps: int, chunk_steps: int, dump_every: int, dump_chunks: int) -> str:
+    """A wet bed's deck cut after its setup: cooled by its own drag for cool_steps, then dumped (grains and
+    pair forces every dump_every steps) for dump_chunks checks of chunk_steps each, the drag still on."""
+    head, sep, _ = bed_deck.partition("# the liquid: every grain")
+    if not sep:
+        raise ValueError("not a wet bed deck: no liquid block")
+    head = head.replace("pair_coeff * *\n", "pair_coeff * *\ncompute pgl all pair/gran/local pos id force "
+                        "force_normal force_tangential delta\n", 1)
+    gamma = bed_deck.split("fix cool all viscous ", 1)[1].split()[0]
+    columns = " ".join(f"c_pgl[{i}]" for i in range(1, 20))
+    return head + f"""run 0
+fix_modify liquidtransfer integrate stop
+fix integr all nve/sphere
+thermo_style custom step time atoms ke c_vmaxc
+thermo {chunk_steps}
+thermo_modify lost error norm no
+fix cool all viscous {gamma}
+run {cool_steps}
+dump da all custom {dump_every} dump.atoms id radius x z vx vz
+dump dl all local {dump_every} dump.pairs {columns}
+run {dump_chunks * chunk_steps}
+"""
+
+
+def bed_study(bed_dir: Path, out: Path, cool_steps: int = 7440, dump_chunks: int = 3) -> str:
+    """Run diag_deck on a wet bed folder and summarise its first and last dumps (Markdown)."""
+    import json
+
+    from campaign.process import run_liggghts
+
+    out.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile((bed_dir / "parent.data").resolve(), out / "parent.data")
+    sp = json.loads((bed_dir / "statepoint.json").read_text())
+    chunk, dt = sp["settle"]["chunk_steps"], sp["numerics"]["timestep_s"]
+    rest = sp["point"]["bed"]["wet_relax_velocity_m_s"]
+    (out / "in.bed").write_text(diag_deck((bed_dir / "in.bed").read_text(), cool_steps, chunk, chunk, dump_chunks))
+    result = run_liggghts(out, "in.bed")
+    if result.error is not None:
+        raise RuntimeError(f"{out}: {result.error}")
+    snaps = read_dump(out / "dump.atoms")
+    local = read_local_dump(out / "dump.pairs", columns=pair_gran_local_columns(
+        "pos id force force_normal force_tangential delta"))
+    length = float(snaps[0].box_m[0, 1] - snaps[0].box_m[0, 0])
+    lines = [f"bed {bed_dir.name}: cooled {cool_steps} steps ({cool_steps * dt:.4g} s), then {dump_chunks} "
+             f"checks of {chunk} steps; CPU {result.cpu_time_s:.1f} s", ""]
+    for snap, pairs in ((snaps[0], local[0]), (snaps[-1], local[-1])):
+        lines.append(f"step {snap.timestep}: " + "; ".join(
+            f"{k} {v:.3g}" for k, v in trap_summary(snap.atoms, pairs.entries, rest).items()))
+    for s0, s1 in zip(snaps[:-1], snaps[1:]):
+        c = creep(s0.atoms, s1.atoms, (s1.timestep - s0.timestep) * dt, length, rest)
+        lines.append(f"steps {s0.timestep}-{s1.timestep}: " + "; ".join(f"{k} {v:.3g}" for k, v in c.items()))
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="scene", required=True)
+    sub.add_parser("pair").add_argument("out", type=Path)
+    bed = sub.add_parser("bed")
+    bed.add_argument("bed_dir", type=Path)
+    bed.add_argument("out", type=Path)
+    args = parser.parse_args(argv)
+    text = pair_study(args.out) if args.scene == "pair" else bed_study(args.bed_dir, args.out)
+    sys.stdout.write(text + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
