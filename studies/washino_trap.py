@@ -11,8 +11,14 @@ Two scenes, both rendered from the tool's own partials (header, contact, liquid_
   of contact (caught in the jump), their tangential force against the other contacts', which grains move
   faster than the rest speed, and which creep (mean speed over a check above it).
 
+- `background`: a workspace's finished impacts, read without LIGGGHTS: how far the mobile grains away from
+  the impact (15 to 25 <d> from its point, inside the frozen-distance shortcut's mobile stretch) moved
+  between the bed and the impact's last snapshot, wet against its dry pair: the creep a wet bed carries
+  into its impacts.
+
     python -m studies.washino_trap pair runs/diag/pair_study
     python -m studies.washino_trap bed runs/washino/beds/<wet bed id> runs/diag/bed_study
+    python -m studies.washino_trap background runs/washino
 """
 
 from __future__ import annotations
@@ -251,6 +257,63 @@ def bed_study(bed_dir: Path, out: Path, cool_steps: int = 7440, dump_chunks: int
     return "\n".join(lines)
 
 
+AWAY_DIAMETERS = (15.0, 25.0)
+"""The band of distances from the impact point (in <d>) whose grains the background reads: beyond the
+splash of a dry impact, inside the mobile stretch (shortcuts.frozen_distance_diameters 25)."""
+
+
+def away_motion(impact_dir: Path, moved_diameters: float = 0.1) -> dict[str, float]:
+    """One impact: of the grains AWAY_DIAMETERS from its point, how many moved more than moved_diameters
+    <d> between the bed and the last snapshot of dump.full, and the largest move, in <d>."""
+    import json
+
+    from analysis.datafile import read_data_file
+
+    sp = json.loads((impact_dir / "statepoint.json").read_text())
+    d = sp["point"]["grains"]["diameter_mean_m"]
+    length, target = sp["derived"]["bed_length_m"], sp["derived"]["target_x_m"]
+    bed = read_data_file(impact_dir / "bed.data").atoms.set_index("id")
+    last = read_dump(impact_dir / "dump.full")[-1].atoms.set_index("id")
+    both = last.index.intersection(bed.index)
+    dx = last.x[both].to_numpy() - bed.x[both].to_numpy()
+    dx -= length * np.round(dx / length)
+    move = np.hypot(dx, last.z[both].to_numpy() - bed.z[both].to_numpy()) / d
+    off = np.abs(bed.x[both].to_numpy() - target)
+    off = np.minimum(off, length - off) / d
+    band = (off > AWAY_DIAMETERS[0]) & (off < AWAY_DIAMETERS[1])
+    return {"grains": int(band.sum()), "moved": int((move[band] > moved_diameters).sum()),
+            "largest": float(move[band].max())}
+
+
+def background(ws: Path) -> str:
+    """away_motion for every finished impact of a workspace, wet beside its dry pair (same repeat and
+    V_in), as a Markdown table and the paired mean difference of the moved counts with its 95% interval."""
+    import json
+
+    from scipy import stats
+
+    rows = []
+    for folder in sorted((ws / "impacts").iterdir()):
+        status = json.loads((folder / "status.json").read_text())
+        if status.get("state") != "done":
+            continue
+        sp = json.loads((folder / "statepoint.json").read_text())
+        key = (sp["point"]["impact"]["incident_velocity_m_s"], sp["identity"].get("repeat"))
+        rows.append({"v_in": key[0], "repeat": key[1], "w": sp["point"]["liquid"].get("moisture", 0.0),
+                     **away_motion(folder)})
+    frame = pd.DataFrame(rows)
+    dry, wet = (frame[frame.w == 0], frame[frame.w > 0])
+    pairs = dry.merge(wet, on=["v_in", "repeat"], suffixes=("_dry", "_wet"))
+    lines = ["| V_in (m/s) | repeat | grains away | moved > 0.1 <d> dry, wet | largest move dry, wet (<d>) |",
+             "|---|---|---|---|---|"]
+    lines += [f"| {r.v_in:g} | {r.repeat} | {r.grains_wet} | {r.moved_dry}, {r.moved_wet} | "
+              f"{r.largest_dry:.3g}, {r.largest_wet:.3g} |" for r in pairs.itertuples()]
+    diff = (pairs.moved_wet - pairs.moved_dry).to_numpy(float)
+    half = stats.t.ppf(0.975, len(diff) - 1) * diff.std(ddof=1) / math.sqrt(len(diff))
+    lines.append(f"\nwet - dry moved grains: {diff.mean():.3g} +- {half:.3g} (95%, n = {len(diff)} pairs)")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="scene", required=True)
@@ -258,8 +321,14 @@ def main(argv: list[str] | None = None) -> int:
     bed = sub.add_parser("bed")
     bed.add_argument("bed_dir", type=Path)
     bed.add_argument("out", type=Path)
+    sub.add_parser("background").add_argument("ws", type=Path)
     args = parser.parse_args(argv)
-    text = pair_study(args.out) if args.scene == "pair" else bed_study(args.bed_dir, args.out)
+    if args.scene == "pair":
+        text = pair_study(args.out)
+    elif args.scene == "bed":
+        text = bed_study(args.bed_dir, args.out)
+    else:
+        text = background(args.ws)
     sys.stdout.write(text + "\n")
     return 0
 
