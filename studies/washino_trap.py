@@ -17,7 +17,7 @@ Two scenes, both rendered from the tool's own partials (header, contact, liquid_
   into its impacts.
 
     python -m studies.washino_trap pair runs/diag/pair_study
-    python -m studies.washino_trap bed runs/washino/beds/<wet bed id> runs/diag/bed_study
+    python -m studies.washino_trap bed runs/washino/beds/<wet bed id> runs/diag/bed_study [--rest-speed 3e-4] [--reuse]
     python -m studies.washino_trap background runs/washino
 """
 
@@ -227,8 +227,14 @@ run {dump_chunks * chunk_steps}
 """
 
 
-def bed_study(bed_dir: Path, out: Path, cool_steps: int = 7440, dump_chunks: int = 3) -> str:
-    """Run diag_deck on a wet bed folder and summarise its first and last dumps (Markdown)."""
+def _fmt(values: dict[str, float]) -> str:
+    return "; ".join(f"{k} {v}" if isinstance(v, int) else f"{k} {v:.3g}" for k, v in values.items())
+
+
+def bed_study(bed_dir: Path, out: Path, cool_steps: int = 7440, dump_chunks: int = 3,
+              rest_speed_m_s: float | None = None, reuse: bool = False) -> str:
+    """Run diag_deck on a wet bed folder (or, with reuse, read the dumps a run left in out) and summarise
+    its first and last dumps against rest_speed_m_s (default: the bed's own rest speed), Markdown."""
     import json
 
     from campaign.process import run_liggghts
@@ -237,23 +243,26 @@ def bed_study(bed_dir: Path, out: Path, cool_steps: int = 7440, dump_chunks: int
     shutil.copyfile((bed_dir / "parent.data").resolve(), out / "parent.data")
     sp = json.loads((bed_dir / "statepoint.json").read_text())
     chunk, dt = sp["settle"]["chunk_steps"], sp["numerics"]["timestep_s"]
-    rest = sp["point"]["bed"]["wet_relax_velocity_m_s"]
-    (out / "in.bed").write_text(diag_deck((bed_dir / "in.bed").read_text(), cool_steps, chunk, chunk, dump_chunks))
-    result = run_liggghts(out, "in.bed")
-    if result.error is not None:
-        raise RuntimeError(f"{out}: {result.error}")
+    rest = rest_speed_m_s or sp["point"]["bed"]["wet_relax_velocity_m_s"]
+    cpu = float("nan")
+    if not reuse:
+        (out / "in.bed").write_text(diag_deck((bed_dir / "in.bed").read_text(), cool_steps, chunk, chunk,
+                                              dump_chunks))
+        result = run_liggghts(out, "in.bed")
+        if result.error is not None:
+            raise RuntimeError(f"{out}: {result.error}")
+        cpu = result.cpu_time_s
     snaps = read_dump(out / "dump.atoms")
     local = read_local_dump(out / "dump.pairs", columns=pair_gran_local_columns(
         "pos id force force_normal force_tangential delta"))
     length = float(snaps[0].box_m[0, 1] - snaps[0].box_m[0, 0])
     lines = [f"bed {bed_dir.name}: cooled {cool_steps} steps ({cool_steps * dt:.4g} s), then {dump_chunks} "
-             f"checks of {chunk} steps; CPU {result.cpu_time_s:.1f} s", ""]
+             f"checks of {chunk} steps; rest speed {rest:g} m/s; CPU {cpu:.1f} s", ""]
     for snap, pairs in ((snaps[0], local[0]), (snaps[-1], local[-1])):
-        lines.append(f"step {snap.timestep}: " + "; ".join(
-            f"{k} {v:.3g}" for k, v in trap_summary(snap.atoms, pairs.entries, rest).items()))
+        lines.append(f"step {snap.timestep}: " + _fmt(trap_summary(snap.atoms, pairs.entries, rest)))
     for s0, s1 in zip(snaps[:-1], snaps[1:]):
         c = creep(s0.atoms, s1.atoms, (s1.timestep - s0.timestep) * dt, length, rest)
-        lines.append(f"steps {s0.timestep}-{s1.timestep}: " + "; ".join(f"{k} {v:.3g}" for k, v in c.items()))
+        lines.append(f"steps {s0.timestep}-{s1.timestep}: " + _fmt(c))
     return "\n".join(lines)
 
 
@@ -321,12 +330,14 @@ def main(argv: list[str] | None = None) -> int:
     bed = sub.add_parser("bed")
     bed.add_argument("bed_dir", type=Path)
     bed.add_argument("out", type=Path)
+    bed.add_argument("--rest-speed", type=float, default=None, help="m/s (default: the bed's own)")
+    bed.add_argument("--reuse", action="store_true", help="read the dumps already in OUT, run nothing")
     sub.add_parser("background").add_argument("ws", type=Path)
     args = parser.parse_args(argv)
     if args.scene == "pair":
         text = pair_study(args.out)
     elif args.scene == "bed":
-        text = bed_study(args.bed_dir, args.out)
+        text = bed_study(args.bed_dir, args.out, rest_speed_m_s=args.rest_speed, reuse=args.reuse)
     else:
         text = background(args.ws)
     sys.stdout.write(text + "\n")
