@@ -203,9 +203,11 @@ def pair_study(out: Path) -> str:
     return "\n".join(lines)
 
 
-def diag_deck(bed_deck: str, cool_steps: int, chunk_steps: int, dump_every: int, dump_chunks: int) -> str:
+def diag_deck(bed_deck: str, cool_steps: int, chunk_steps: int, dump_every: int, dump_chunks: int,
+              quiet_chunks: int = 0) -> str:
     """A wet bed's deck cut after its setup: cooled by its own drag for cool_steps, then dumped (grains and
-    pair forces every dump_every steps) for dump_chunks checks of chunk_steps each, the drag still on."""
+    pair forces every dump_every steps) for dump_chunks checks of chunk_steps each, the drag still on; then
+    quiet_chunks more checks without the drag (as the deck's own quiet check), still dumped."""
     head, sep, _ = bed_deck.partition("# the liquid: every grain")
     if not sep:
         raise ValueError("not a wet bed deck: no liquid block")
@@ -224,14 +226,14 @@ run {cool_steps}
 dump da all custom {dump_every} dump.atoms id radius x z vx vz
 dump dl all local {dump_every} dump.pairs {columns}
 run {dump_chunks * chunk_steps}
-"""
+""" + (f"unfix cool\nrun {quiet_chunks * chunk_steps}\n" if quiet_chunks else "")
 
 
 def _fmt(values: dict[str, float]) -> str:
     return "; ".join(f"{k} {v}" if isinstance(v, int) else f"{k} {v:.3g}" for k, v in values.items())
 
 
-def bed_study(bed_dir: Path, out: Path, cool_steps: int = 7440, dump_chunks: int = 3,
+def bed_study(bed_dir: Path, out: Path, cool_steps: int = 7440, dump_chunks: int = 3, quiet_chunks: int = 12,
               rest_speed_m_s: float | None = None, reuse: bool = False) -> str:
     """Run diag_deck on a wet bed folder (or, with reuse, read the dumps a run left in out) and summarise
     its first and last dumps against rest_speed_m_s (default: the bed's own rest speed), Markdown."""
@@ -247,7 +249,7 @@ def bed_study(bed_dir: Path, out: Path, cool_steps: int = 7440, dump_chunks: int
     cpu = float("nan")
     if not reuse:
         (out / "in.bed").write_text(diag_deck((bed_dir / "in.bed").read_text(), cool_steps, chunk, chunk,
-                                              dump_chunks))
+                                              dump_chunks, quiet_chunks))
         result = run_liggghts(out, "in.bed")
         if result.error is not None:
             raise RuntimeError(f"{out}: {result.error}")
@@ -257,12 +259,15 @@ def bed_study(bed_dir: Path, out: Path, cool_steps: int = 7440, dump_chunks: int
         "pos id force force_normal force_tangential delta"))
     length = float(snaps[0].box_m[0, 1] - snaps[0].box_m[0, 0])
     lines = [f"bed {bed_dir.name}: cooled {cool_steps} steps ({cool_steps * dt:.4g} s), then {dump_chunks} "
-             f"checks of {chunk} steps; rest speed {rest:g} m/s; CPU {cpu:.1f} s", ""]
+             f"checks of {chunk} steps with the drag and {quiet_chunks} without; rest speed {rest:g} m/s; "
+             f"CPU {cpu:.1f} s", ""]
+    drag_off = cool_steps + dump_chunks * chunk
     for snap, pairs in ((snaps[0], local[0]), (snaps[-1], local[-1])):
         lines.append(f"step {snap.timestep}: " + _fmt(trap_summary(snap.atoms, pairs.entries, rest)))
     for s0, s1 in zip(snaps[:-1], snaps[1:]):
         c = creep(s0.atoms, s1.atoms, (s1.timestep - s0.timestep) * dt, length, rest)
-        lines.append(f"steps {s0.timestep}-{s1.timestep}: " + _fmt(c))
+        drag = "drag off" if s0.timestep >= drag_off else "drag on"
+        lines.append(f"steps {s0.timestep}-{s1.timestep} ({drag}): " + _fmt(c))
     return "\n".join(lines)
 
 
