@@ -19,6 +19,11 @@ Two scenes, both rendered from the tool's own partials (header, contact, liquid_
     python -m studies.washino_trap pair runs/diag/pair_study
     python -m studies.washino_trap bed runs/washino/beds/<wet bed id> runs/diag/bed_study [--rest-speed 3e-4] [--reuse]
     python -m studies.washino_trap background runs/washino
+    python -m studies.washino_trap against runs/report_washino OTHER_REPORT --bond 79
+
+- `against`: two reported workspaces' wet impacts paired on (V_in, repeat), the same impact points on wet
+  beds of the same dry packing: the mean difference of each observable (first minus second) with its 95%
+  interval over the impact points. With --bond, the second workspace's wet runs at that Bond number.
 """
 
 from __future__ import annotations
@@ -328,6 +333,37 @@ def background(ws: Path) -> str:
     return "\n".join(lines)
 
 
+AGAINST_OBSERVABLES = ("n_ej", "v_ej_launch", "e_r", "rose_pulled_back_fraction", "crater_area_m2", "n_rose")
+"""The per-impact numbers `against` compares (tables/runs.csv columns)."""
+
+
+def against(first: Path, second: Path, bond: float | None = None) -> str:
+    """Paired differences first - second of AGAINST_OBSERVABLES over their shared wet impacts (Markdown):
+    each impact point's mean difference over V_in, then a t-interval over the points (NaN-free pairs only)."""
+    from scipy import stats
+
+    def wet(ws: Path) -> pd.DataFrame:
+        runs = pd.read_csv(ws / "tables" / "runs.csv")
+        runs = runs[runs.moisture > 0]
+        if bond is not None and ws == second:
+            runs = runs[np.isclose(runs["capillary.bond_number"], bond, rtol=1e-3)]
+        return runs.set_index(["incident_velocity", "repeat"])
+
+    a, b = wet(first), wet(second)
+    shared = a.index.intersection(b.index)
+    lines = [f"{first.name} - {second.name}" + (f" (Bo = {bond:g})" if bond is not None else "")
+             + f": {len(shared)} paired wet impacts", "",
+             "| observable | first mean | second mean | difference [95%] | points |", "|---|---|---|---|---|"]
+    for name in AGAINST_OBSERVABLES:
+        diff = (a.loc[shared, name] - b.loc[shared, name]).dropna()
+        per_point = diff.groupby(level="repeat").mean().to_numpy(float)
+        n = len(per_point)
+        half = stats.t.ppf(0.975, n - 1) * per_point.std(ddof=1) / math.sqrt(n) if n > 1 else float("nan")
+        lines.append(f"| {name} | {a.loc[shared, name].mean():.3g} | {b.loc[shared, name].mean():.3g} | "
+                     f"{per_point.mean():.3g} [{per_point.mean() - half:.3g}, {per_point.mean() + half:.3g}] | {n} |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="scene", required=True)
@@ -338,13 +374,19 @@ def main(argv: list[str] | None = None) -> int:
     bed.add_argument("--rest-speed", type=float, default=None, help="m/s (default: the bed's own)")
     bed.add_argument("--reuse", action="store_true", help="read the dumps already in OUT, run nothing")
     sub.add_parser("background").add_argument("ws", type=Path)
+    pair_of = sub.add_parser("against")
+    pair_of.add_argument("first", type=Path)
+    pair_of.add_argument("second", type=Path)
+    pair_of.add_argument("--bond", type=float, default=None, help="the second workspace's Bond number")
     args = parser.parse_args(argv)
     if args.scene == "pair":
         text = pair_study(args.out)
     elif args.scene == "bed":
         text = bed_study(args.bed_dir, args.out, rest_speed_m_s=args.rest_speed, reuse=args.reuse)
-    else:
+    elif args.scene == "background":
         text = background(args.ws)
+    else:
+        text = against(args.first, args.second, args.bond)
     sys.stdout.write(text + "\n")
     return 0
 

@@ -139,3 +139,27 @@ def test_the_diagnostic_deck_keeps_the_bed_setup_and_refuses_a_dry_deck():
     dry = render("bed.in.j2", bed_context(**next(b for b in plan.beds if not b.settings.wet).deck_inputs()))
     with pytest.raises(ValueError, match="not a wet bed deck"):
         diag_deck(dry, 100, 10, 10, 2)
+
+
+def test_against_pairs_wet_impacts_on_v_in_and_repeat_and_filters_the_bond_number(tmp_path):
+    from studies.washino_trap import AGAINST_OBSERVABLES, against
+
+    def ws(name: str, rows: list[dict]) -> Path:
+        (tmp_path / name / "tables").mkdir(parents=True)
+        frame = pd.DataFrame(rows)
+        for column in AGAINST_OBSERVABLES:
+            frame[column] = frame.get(column, 1.0)
+        frame.to_csv(tmp_path / name / "tables" / "runs.csv", index=False)
+        return tmp_path / name
+
+    keys = [(v, r) for v in (1.0, 5.0) for r in range(3)]
+    first = ws("a", [{"incident_velocity": v, "repeat": r, "moisture": 0.03, "n_ej": 2.0 + r} for v, r in keys]
+               + [{"incident_velocity": v, "repeat": r, "moisture": 0.0, "n_ej": 50.0} for v, r in keys])
+    second = ws("b", [{"incident_velocity": v, "repeat": r, "moisture": 0.03, "n_ej": 1.0 + r,
+                       "capillary.bond_number": 79.0} for v, r in keys]
+                + [{"incident_velocity": v, "repeat": r, "moisture": 0.03, "n_ej": 9.0,
+                    "capillary.bond_number": 0.1} for v, r in keys])
+    text = against(first, second, bond=79.0)
+    assert "6 paired wet impacts" in text
+    assert "| n_ej | 3 | 2 | 1 [1, 1] | 3 |" in text
+    assert "| e_r | 1 | 1 | 0 [0, 0] | 3 |" in text
