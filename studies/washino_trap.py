@@ -333,7 +333,8 @@ def background(ws: Path) -> str:
     return "\n".join(lines)
 
 
-AGAINST_OBSERVABLES = ("n_ej", "v_ej_launch", "e_r", "rose_pulled_back_fraction", "crater_area_m2", "n_rose")
+AGAINST_OBSERVABLES = ("n_ej", "v_ej_launch", "e_r", "rose_pulled_back_fraction", "crater_area_m2", "n_rose",
+                       "n_bridges_apart")
 """The per-impact numbers `against` compares (tables/runs.csv columns)."""
 
 
