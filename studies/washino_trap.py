@@ -166,6 +166,20 @@ def trap_summary(atoms: pd.DataFrame, pairs: pd.DataFrame, rest_speed_m_s: float
             "median |F_t| trapped contacts (N)": float(np.median(ft[trapped]))}
 
 
+def near_rupture(atoms: pd.DataFrame, pairs: pd.DataFrame, share: float = 0.01) -> dict[str, int]:
+    """The bridges apart whose gap is within `share` of their rupture distance S_c (the paper's volume,
+    0.4/3 pi (R1^3 + R2^3), theta = 0), and the count in the next band in: a pair that formed and broke
+    at S_c step after step would pile up in the first."""
+    from analysis.capillary import rupture_distance_m
+
+    radius = atoms.set_index("id").radius
+    r1, r2 = radius[pairs.id1].to_numpy(), radius[pairs.id2].to_numpy()
+    ratio = -pairs.delta.to_numpy() / rupture_distance_m(0.4 / 3 * np.pi * (r1**3 + r2**3), 0.0)
+    return {"bridges within 1% below S_c": int(((ratio > 1 - share) & (ratio <= 1)).sum()),
+            "bridges 1-2% below S_c": int(((ratio > 1 - 2 * share) & (ratio <= 1 - share)).sum()),
+            "bridges beyond S_c": int((ratio > 1).sum())}
+
+
 def creep(first: pd.DataFrame, last: pd.DataFrame, interval_s: float, length_m: float,
           rest_speed_m_s: float) -> dict[str, float]:
     """Each grain's mean speed between two snapshots (x periodic over length_m), m/s: the largest, how many
@@ -268,7 +282,8 @@ def bed_study(bed_dir: Path, out: Path, cool_steps: int = 7440, dump_chunks: int
              f"CPU {cpu:.1f} s", ""]
     drag_off = cool_steps + dump_chunks * chunk
     for snap, pairs in ((snaps[0], local[0]), (snaps[-1], local[-1])):
-        lines.append(f"step {snap.timestep}: " + _fmt(trap_summary(snap.atoms, pairs.entries, rest)))
+        lines.append(f"step {snap.timestep}: " + _fmt({**trap_summary(snap.atoms, pairs.entries, rest),
+                                                        **near_rupture(snap.atoms, pairs.entries)}))
     for s0, s1 in zip(snaps[:-1], snaps[1:]):
         c = creep(s0.atoms, s1.atoms, (s1.timestep - s0.timestep) * dt, length, rest)
         drag = "drag off" if s0.timestep >= drag_off else "drag on"

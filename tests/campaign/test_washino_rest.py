@@ -163,3 +163,15 @@ def test_against_pairs_wet_impacts_on_v_in_and_repeat_and_filters_the_bond_numbe
     assert "6 paired wet impacts" in text
     assert "| n_ej | 3 | 2 | 1 [1, 1] | 3 |" in text
     assert "| e_r | 1 | 1 | 0 [0, 0] | 3 |" in text
+
+
+def test_near_rupture_counts_the_bridges_just_inside_their_rupture_distance():
+    from analysis.capillary import rupture_distance_m
+    from studies.washino_trap import near_rupture
+
+    r = 1.25e-4
+    s_c = rupture_distance_m(0.4 / 3 * math.pi * 2 * r**3, 0.0)
+    atoms = pd.DataFrame({"id": [1, 2, 3], "radius": [r, r, r]})
+    pairs = pd.DataFrame({"id1": [1, 2, 1], "id2": [2, 3, 3], "delta": [-0.995 * s_c, -0.985 * s_c, -0.5 * s_c]})
+    assert near_rupture(atoms, pairs) == {"bridges within 1% below S_c": 1, "bridges 1-2% below S_c": 1,
+                                          "bridges beyond S_c": 0}
