@@ -337,7 +337,7 @@ def background(ws: Path) -> str:
                      **away_motion(folder)})
     frame = pd.DataFrame(rows)
     dry, wet = (frame[frame.w == 0], frame[frame.w > 0])
-    pairs = dry.merge(wet, on=["v_in", "repeat"], suffixes=("_dry", "_wet"))
+    pairs = dry.merge(wet, on=["v_in", "repeat"], suffixes=("_dry", "_wet")).sort_values(["v_in", "repeat"])
     lines = ["| V_in (m/s) | repeat | grains away | moved > 0.1 <d> dry, wet | largest move dry, wet (<d>) |",
              "|---|---|---|---|---|"]
     lines += [f"| {r.v_in:g} | {r.repeat} | {r.grains_wet} | {r.moved_dry}, {r.moved_wet} | "
