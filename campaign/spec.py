@@ -236,7 +236,7 @@ class Bed(Section):
         "(about x2 for the paper's bridge volume: its touching branch leaves out the filling-angle term), "
         "and a contact whose separating load falls between the two branches never comes to rest: it "
         "oscillates across contact within +-3 nm at up to 1e-3 m/s, whatever the time step "
-        "(docs/notebook/2026-12-24-washino.md), so speed never passes where mean_speed does. The dry beds "
+        "(docs/guide/wet_rest.md), so speed never passes where mean_speed does. The dry beds "
         "keep speed",
         json_schema_extra=roles(WET_ONLY),
     )

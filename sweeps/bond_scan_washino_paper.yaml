@@ -17,9 +17,9 @@ liquid:
   target_bond_number: null
 # washino's pull jumps at contact (9.8 uN touching, 19.5 uN just apart for two mean grains): a contact
 # whose separating load lies between the two oscillates across contact forever (+-3 nm, up to 1e-3 m/s)
-# and loses its tangential spring at every opening, so about 1 contact in 5 holds no friction and a few
-# dozen grains keep creeping (docs/notebook/2026-12-24-washino.md). The bed's rest is judged by each
-# grain's mean speed over a check (the oscillation moves nothing), at a rest speed the creep passes.
+# and loses its tangential spring at every opening, so about 1 contact in 5 holds no friction and tens
+# to hundreds of grains keep creeping (docs/notebook/2026-12-24-washino.md). The bed's rest is judged by
+# each grain's mean speed over a check (the oscillation moves nothing), at a rest speed the creep passes.
 bed:
   wet_rest_measure: mean_speed
   wet_relax_velocity_m_s: 5.0e-3
