@@ -137,12 +137,12 @@ def run_pair_deck(folder: Path, ctx: dict[str, Any]) -> tuple[str, float]:
     return (folder / "log.liggghts").read_text(), result.cpu_time_s
 
 
-def oscillation(log_text: str, after_step: int) -> dict[str, float]:
+def oscillation(log_text: str, after_step: int, before_step: float = math.inf) -> dict[str, float]:
     """From a pair deck's per-step thermo (step, gap m, speed m/s): the largest |speed| (m/s), the gap's
-    range (m) and the share of steps apart, over the steps after `after_step`."""
+    range (m) and the share of steps apart, over the steps after `after_step` (and up to `before_step`)."""
     rows = [line.split() for line in log_text.splitlines()]
     data = np.array([[float(x) for x in r] for r in rows if len(r) == 3 and r[0].isdigit()])
-    late = data[data[:, 0] > after_step]
+    late = data[(data[:, 0] > after_step) & (data[:, 0] <= before_step)]
     return {"max_speed_m_s": float(np.abs(late[:, 2]).max()), "gap_min_m": float(late[:, 1].min()),
             "gap_max_m": float(late[:, 1].max()), "share_apart": float((late[:, 1] > 0).mean())}
 
@@ -202,13 +202,15 @@ PAIR_VARIANTS = {"as the bed deck": {}, "dt / 2": {"dt": 0.5}, "dt / 4": {"dt": 
 
 
 def pair_study(out: Path) -> str:
-    """Run every PAIR_VARIANTS on one pair at the middle of the jump (and one below it), 40,000 steps each;
-    a Markdown table of the oscillation over the last 10,000."""
+    """Run every PAIR_VARIANTS on one pair at the middle of the jump (and one below it), 40,000 steps each
+    (in the bed deck's time step); a Markdown table of the oscillation over the last 10,000, and its
+    largest speed over steps 10,000-20,000 (a decaying one would differ)."""
     point = wet_point()
     jump = mean_pair_jump(point)
     middle = (jump.touching_n + jump.apart_n) / 2
     lines = [f"jump: touching {jump.touching_n:.4g} N, just apart {jump.apart_n:.4g} N; load {middle:.4g} N",
-             "", "| variant | load (N) | max speed (m/s) | gap (m) | share apart | CPU s |", "|---|---|---|---|---|---|"]
+             "", "| variant | load (N) | max speed (m/s), steps 10-20k | max speed (m/s) | gap (m) | share apart | CPU s |",
+             "|---|---|---|---|---|---|---|"]
     runs = [(name, middle, v) for name, v in PAIR_VARIANTS.items()] + [("below the jump", jump.touching_n / 2, {})]
     for name, load, variant in runs:
         variant = dict(variant)
@@ -217,7 +219,8 @@ def pair_study(out: Path) -> str:
         ctx["numerics"] = {**ctx["numerics"], "timestep_s": ctx["numerics"]["timestep_s"] * scale}
         log, cpu = run_pair_deck(out / name.replace(" ", "_").replace("/", "over"), ctx)
         o = oscillation(log, round(30_000 / scale))
-        lines.append(f"| {name} | {load:.3g} | {o['max_speed_m_s']:.2e} | {o['gap_min_m']:.2e} .. "
+        early = oscillation(log, round(10_000 / scale), round(20_000 / scale))["max_speed_m_s"]
+        lines.append(f"| {name} | {load:.3g} | {early:.2e} | {o['max_speed_m_s']:.2e} | {o['gap_min_m']:.2e} .. "
                      f"{o['gap_max_m']:.2e} | {o['share_apart']:.2f} | {cpu:.1f} |")
     return "\n".join(lines)
 
