@@ -626,6 +626,47 @@ def bond_section(ws: Workspace) -> list[str]:
     return lines + [""]
 
 
+def variant_regime(name: str, path: Path) -> Regime:
+    """A cohesion variant of the Bond scan (sweeps/bond_scan_<name>.yaml) as a regime of the page."""
+    sweep = f"sweeps/bond_scan_{name}.yaml"
+    return Regime(name, f"Bond scan variant {name} ({sweep})", sweep, Path(path),
+                  (f"campaign run {sweep} -j 2", f"campaign report {sweep}"))
+
+
+def variant_claims(runs: pd.DataFrame) -> dict[str, pd.DataFrame]:
+    """The moisture claims per Bond number of a variant, or over all its wet runs when it names none
+    (a variant at the physical surface tension)."""
+    per_bond = bond_claims(runs) if BOND_COLUMN in runs and bond_levels(runs) else {}
+    if per_bond:
+        return {f"Bond {b:g}": t for b, t in per_bond.items()}
+    return {"physical surface tension": claims_table(runs, moisture_claims())}
+
+
+def variants_section(variants: list[Workspace]) -> list[str]:
+    """The cohesion variants side by side: each variant's moisture claims, per Bond number it ran."""
+    if not variants:
+        return []
+    lines = ["## Cohesion variants", "",
+             "The Bond scan taken apart (docs/notebook/2026-12-24-cohesion-variants.md, 2026-12-24-washino.md): "
+             "each variant's moisture claims, judged on its dry impacts plus the wet impacts of one Bond number.", ""]
+    columns: dict[str, pd.DataFrame] = {}
+    for ws in variants:
+        runs = ws.table("runs")
+        if runs is None:
+            lines.append(f"- {ws.regime.key}: " + (missing_table_line(ws, "runs") if ws.exists else not_run_line(ws.regime)))
+            continue
+        points = int(pd.to_numeric(runs.repeat, errors="coerce").nunique()) if "repeat" in runs else 0
+        lines.append(f"- {ws.regime.key} ({shown_path(ws.path)}): {len(runs)} impacts on {points} impact points")
+        columns.update({f"{ws.regime.key}, {label}": t for label, t in variant_claims(runs).items()})
+    if not columns:
+        return lines + [""]
+    first = next(iter(columns.values()))
+    rows = [[r.id, r.statement, *[claim_cell(t.loc[i], "absent") for t in columns.values()]]
+            for i, r in first.iterrows()]
+    lines += ["", *md_table(["id", "statement", *columns], rows), "", "Verdicts per variant and Bond number:", ""]
+    return lines + verdict_counts(columns) + [""]
+
+
 # --------------------------------------------------------------------------- 6. experiments
 
 
@@ -760,25 +801,28 @@ def regime_claims(workspaces: dict[str, Workspace]) -> dict[str, pd.DataFrame | 
     return {key: claims_of(workspaces[key])[0] for key in (MONOLAYER.key, DISKS.key)}
 
 
-def markdown(workspaces: dict[str, Workspace], copies: list[FigureCopy], doc_dir: Path, generated: str) -> str:
+def markdown(workspaces: dict[str, Workspace], copies: list[FigureCopy], doc_dir: Path, generated: str,
+             variants: list[Workspace] | None = None) -> str:
     """The whole report, sections in the order of the brief: what, cost, results, claims, what became of
-    the two-way verdicts, Bond scan, experiments, figures."""
+    the two-way verdicts, Bond scan, its cohesion variants, experiments, figures."""
     lines = (title_section(workspaces, generated) + cost_section(workspaces) + results_section(workspaces)
              + claims_section(workspaces) + changes_section(regime_claims(workspaces), md_table)
-             + bond_section(workspaces[BOND_SCAN.key])
+             + bond_section(workspaces[BOND_SCAN.key]) + variants_section(variants or [])
              + experiments_section(workspaces) + figures_section(copies, doc_dir))
     return "\n".join(lines).rstrip() + "\n"
 
 
 def write_report(paths: dict[str, Path], out: Path, generated: str | None = None,
-                 counts_out: Path | None = None) -> Path:
+                 counts_out: Path | None = None, variants: dict[str, Path] | None = None) -> Path:
     """Load the workspaces, copy their figures next to `out` and write the markdown (and, given
-    `counts_out`, the verdict counts block of docs/guide/reproduction.md); returns `out`."""
+    `counts_out`, the verdict counts block of docs/guide/reproduction.md); returns `out`. `variants`:
+    name -> workspace of the Bond scan's cohesion variants (sweeps/bond_scan_<name>.yaml)."""
     out = Path(out)
     workspaces = {r.key: load_workspace(r, paths.get(r.key, r.default)) for r in REGIMES}
+    extra = [load_workspace(variant_regime(name, path), path) for name, path in (variants or {}).items()]
     copies = copy_figures(workspaces, out.parent / FIGURE_SUBDIR)
     generated = generated or _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
-    atomic_write_text(out, markdown(workspaces, copies, out.parent, generated))
+    atomic_write_text(out, markdown(workspaces, copies, out.parent, generated, extra))
     if counts_out is not None:
         atomic_write_text(Path(counts_out), counts_block(regime_claims(workspaces)))
     return out
@@ -792,9 +836,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT, help="the markdown file to write")
     ap.add_argument("--counts-out", type=Path, default=None,
                     help="also write the verdict counts per regime (the generated scorecard block of docs/guide/reproduction.md)")
+    ap.add_argument("--variant", action="append", default=[], metavar="NAME=WORKSPACE",
+                    help="a cohesion variant of the Bond scan (sweeps/bond_scan_NAME.yaml) and its workspace; repeatable")
     args = ap.parse_args(argv)
+    bad = [v for v in args.variant if "=" not in v]
+    if bad:
+        ap.error(f"--variant: {bad[0]!r} is not NAME=WORKSPACE")
+    variants = {name: Path(path) for name, path in (v.split("=", 1) for v in args.variant)}
     out = write_report({MONOLAYER.key: args.monolayer, DISKS.key: args.disks, BOND_SCAN.key: args.bond_scan},
-                       args.out, counts_out=args.counts_out)
+                       args.out, counts_out=args.counts_out, variants=variants)
     print(f"wrote {out}")
     return 0
 

@@ -267,3 +267,18 @@ def test_a_workspace_last_run_as_another_sweep_says_so(tmp_path):
     assert ws.ran_as == ("dun2022_disks_dry", "the dry half")
     (root / "sweep.json").write_text(json.dumps({"name": "dun2022_disks", "description": "all"}))
     assert rep.load_workspace(rep.DISKS, root).ran_as is None
+
+
+def test_cohesion_variants_side_by_side_per_bond_and_without_one(tmp_path):
+    scan = bond_runs()
+    physical = scan[scan[rep.BOND_COLUMN].isna() | (scan[rep.BOND_COLUMN] == 10.0)].drop(columns=[rep.BOND_COLUMN])
+    variants = [rep.Workspace(rep.variant_regime("inviscid", tmp_path), tmp_path, {"runs": scan}),
+                rep.Workspace(rep.variant_regime("washino_paper", tmp_path), tmp_path, {"runs": physical}),
+                rep.Workspace(rep.variant_regime("constant_ca", tmp_path / "none"), tmp_path / "none")]
+    text = "\n".join(rep.variants_section(variants))
+    header = next(line for line in text.splitlines() if line.startswith("| id |"))
+    assert header.count("inviscid, Bond") == 2 and "washino_paper, physical surface tension" in header
+    row = next(line for line in text.splitlines() if line.startswith("| n_ej_falls_with_w |"))
+    assert row.count("**reproduced**") == 2 and row.count("**not shown**") == 1  # Bond 1 undecided
+    assert "constant_ca: not run" in text and "sweeps/bond_scan_constant_ca.yaml" in text
+    assert rep.variants_section([]) == []
