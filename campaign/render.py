@@ -201,6 +201,8 @@ def bed_context(point: PointLike, run_id: str, seed: int, parent_point: PointLik
             "max_time_s": b.settle_max_time_s,
             "cooling_time_s": cooling_time,
             "cooling_gamma_kg_s": mean_mass / cooling_time,
+            # the relaxations from a parent keep the drag on every grain: theirs are all in contact
+            "cooling_drag": "all" if relax else b.cooling_drag,
             **_cooling_loop(point, dt, min(SETTLE_CHUNK_S, cooling_time)),
             "drop_steps": steps_for(drop_time_s(point), dt),
             "relax_from_parent": relax,

@@ -123,6 +123,8 @@ LOOSE_PACKING_VERSIONS = (1,)
 """The loose-packing generators campaign/bedgen.py has (bed.loose_packing_version)."""
 
 BED_PREPARATIONS = ("drop", "deposit")
+COOLING_DRAGS = ("all", "in_contact")
+"""bed.cooling_drag: the grains the base bed's cooling drag acts on (templates/partials/cooling_drag.j2)."""
 """How a base bed is made: dropped from its loose packing, or deposited grain by grain (bed.preparation)."""
 
 ID_NEUTRAL_VALUES = {("bed", "loose_packing_version"): 1, ("bed", "preparation"): "drop"}
@@ -162,6 +164,20 @@ class Bed(Section):
     cooling_time_s: axis(Num, gt=0) = Field(
         2.0e-3,
         description="relaxation time of the viscous 'grain cooling' drag applied while settling, s",
+        json_schema_extra=roles(RUNG),
+    )
+    cooling_drag: Literal[COOLING_DRAGS] = Field(
+        "all",
+        description="shortcut: the grains the base bed's cooling drag (cooling_time_s) acts on. all: every grain "
+        "(fix viscous); in_contact: only the grains touching another grain at that step (compute contact/atom, "
+        "the drag by fix addforce), so a grain thrown off the bed falls at g and lands before it is cooled. "
+        "Either way the drag is the same force per grain, gamma = m(<d>)/cooling_time_s times its velocity: a "
+        "grain of the mean diameter relaxes in cooling_time_s, a grain of mass m in cooling_time_s m/m(<d>). "
+        "Under all, one small grain flying above the bed sinks at its terminal speed m g/gamma (about 0.01 m/s "
+        "on dun2022) and holds the bed's top speed above settle_velocity_m_s for 30-50k steps. Measured on "
+        "dun2022 beds (docs/notebook/2026-12-24-beds-in-seconds.md, paired by seed): see there for the steps, "
+        "packing and splash numbers; the relaxations from a parent bed keep their drag on every grain "
+        "(relax_cooling_time_s). ids leave out all, the drag of every bed made before this setting existed",
         json_schema_extra=roles(RUNG),
     )
     drop_height_diameters: axis(Num, ge=0) = Field(
