@@ -211,6 +211,7 @@ def shortcuts_record(point: PointLike, num: Any) -> dict[str, Any]:
             "sleep_again_every_s": sc.sleep_again_every_s,
             "settle_youngs_modulus_pa": point.bed.settle_youngs_modulus_pa,
             "settle_characteristic_velocity_m_s": point.bed.settle_characteristic_velocity_m_s,
+            "cooling_drag": point.bed.cooling_drag,
             "stiffness_policy": point.numerics.stiffness_policy,
             "simulated_youngs_modulus_pa": num.youngs_modulus_pa,
             "physical_youngs_modulus_pa": point.material.youngs_modulus_pa}
