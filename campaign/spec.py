@@ -123,7 +123,7 @@ LOOSE_PACKING_VERSIONS = (1,)
 """The loose-packing generators campaign/bedgen.py has (bed.loose_packing_version)."""
 
 BED_PREPARATIONS = ("drop", "deposit")
-COOLING_DRAGS = ("all", "in_contact")
+COOLING_DRAGS = ("all", "in_contact", "in_contact_or_rising")
 """bed.cooling_drag: the grains the base bed's cooling drag acts on (templates/partials/cooling_drag.j2)."""
 """How a base bed is made: dropped from its loose packing, or deposited grain by grain (bed.preparation)."""
 

@@ -2,9 +2,10 @@
 
 Rendering: `all` keeps the deck of every bed made before the setting existed (fix viscous on every
 grain); `in_contact` masks the same force per grain with compute contact/atom. On the binary, in a
-three-grain scene: a grain in flight under the in-contact drag falls at g and keeps its horizontal
-speed, while two touching grains relax with the time constant m/gamma the drag claims (and under
-`all` the flying grain is damped too, so the test can tell the two apart).
+four-grain scene: a grain in flight under the in-contact drag falls at g and keeps its horizontal
+speed, while two touching grains relax with the time constant m/gamma the drag claims (under `all`
+the flying grain is damped too, so the test tells them apart); under `in_contact_or_rising` a grain
+thrown up is damped until it stops rising, then falls at g.
 """
 
 from __future__ import annotations
@@ -33,9 +34,9 @@ G_M_S2 = 9.81
 
 
 def _drag_lines(kind: str, gamma_kg_s: float) -> str:
-    source = ('{% from "partials/cooling_drag.j2" import cooling_drag_on, cooling_drag_off %}'
+    source = ('{% from "partials/cooling_drag.j2" import cooling_drag_on with context %}'
               "{{ cooling_drag_on(kind, gamma) }}")
-    return environment().from_string(source).render(kind=kind, gamma=gamma_kg_s)
+    return environment().from_string(source).render(kind=kind, gamma=gamma_kg_s, plane={"up": "z"})
 
 
 def _bed_deck(**bed) -> str:
@@ -51,8 +52,10 @@ def test_all_renders_fix_viscous_and_in_contact_the_masked_addforce():
     masked = _drag_lines("in_contact", 1.5e-6)
     assert "compute touching all contact/atom" in masked
     assert "fix cool all addforce v_dragx v_dragy v_dragz" in masked
-    assert "variable dragz atom -1.5e-06*vz*v_incontact" in masked
+    assert "variable dragged atom c_touching>0" in masked
+    assert "variable dragz atom -1.5e-06*vz*v_dragged" in masked
     assert "viscous" not in masked
+    assert "variable dragged atom (c_touching>0)||(vz>0)" in _drag_lines("in_contact_or_rising", 1.5e-6)
 
 
 def test_the_bed_deck_carries_the_drag_of_its_setting():
@@ -81,12 +84,14 @@ fix m4 all property/global coefficientFriction peratomtypepair 1 0.3
 fix m5 all property/global characteristicVelocity scalar 1
 pair_style gran model hooke tangential history
 pair_coeff * *
-# two grains touching (centre distance exactly R1 + R2, no overlap: no force), one in flight
+# two grains touching (centre distance exactly R1 + R2, no overlap: no force), one falling, one rising
 create_atoms 1 single 0.0 0.0 0.0 units box
 create_atoms 1 single 0.001 0.0 0.0 units box
 create_atoms 1 single 0.006 0.0 0.0 units box
+create_atoms 1 single 0.012 0.0 0.0 units box
 set group all diameter {diameter} density {density}
 velocity all set 0.0 {v0} 0.0 units box
+set atom 4 vz {rise}
 timestep {dt}
 fix gravi all gravity 9.81 vector 0.0 0.0 -1.0
 fix integr all nve/sphere
@@ -96,29 +101,47 @@ dump d all custom {steps} dump.v id vy vz
 dump_modify d sort id
 run {steps}
 """
+RISE_M_S = 0.02
+"""The fourth grain's initial upward speed: under in_contact_or_rising it is damped until it stops
+rising (after TAU_S ln(1 + RISE/(g TAU_S)) = 1.4 ms, within the run), then falls at g."""
 
 
 def _final_velocities(tmp_path, kind: str) -> np.ndarray:
     mass = DENSITY_KG_M3 * 4.0 / 3.0 * math.pi * RADIUS_M**3
-    deck = SCENE.format(diameter=2 * RADIUS_M, density=DENSITY_KG_M3, v0=V0_M_S, dt=DT_S, steps=STEPS,
-                        drag=_drag_lines(kind, mass / TAU_S))
+    deck = SCENE.format(diameter=2 * RADIUS_M, density=DENSITY_KG_M3, v0=V0_M_S, rise=RISE_M_S, dt=DT_S,
+                        steps=STEPS, drag=_drag_lines(kind, mass / TAU_S))
     (tmp_path / "in.scene").write_text(deck)
     result = run_liggghts(tmp_path, "in.scene")
     assert result.returncode == 0, result.error
     lines = (tmp_path / "dump.v").read_text().splitlines()
     last = max(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS id vy vz"))
-    return np.array([[float(v) for v in row.split()[1:]] for row in lines[last + 1:last + 4]])
+    return np.array([[float(v) for v in row.split()[1:]] for row in lines[last + 1:last + 5]])
+
+
+def _damped(t: float, vz0: float = 0.0) -> np.ndarray:
+    """(vy, vz) after t under gravity and the drag of time constant TAU_S throughout."""
+    decay = math.exp(-t / TAU_S)
+    return np.array([V0_M_S * decay, -G_M_S2 * TAU_S + (vz0 + G_M_S2 * TAU_S) * decay])
+
+
+def _free(t: float, vz0: float = 0.0) -> np.ndarray:
+    return np.array([V0_M_S, vz0 - G_M_S2 * t])
+
+
+def _damped_while_rising(t: float) -> np.ndarray:
+    stop = TAU_S * math.log(1.0 + RISE_M_S / (G_M_S2 * TAU_S))
+    return np.array([V0_M_S * math.exp(-stop / TAU_S), -G_M_S2 * (t - stop)])
 
 
 @pytest.mark.liggghts
-@pytest.mark.parametrize("kind", ["in_contact", "all"])
+@pytest.mark.parametrize("kind", ["in_contact", "in_contact_or_rising", "all"])
 def test_a_flying_grain_falls_at_g_and_a_touching_one_relaxes_in_tau(tmp_path, kind):
     v = _final_velocities(tmp_path, kind)
     t = STEPS * DT_S
-    decay = math.exp(-t / TAU_S)
-    damped = np.array([V0_M_S * decay, -G_M_S2 * TAU_S * (1.0 - decay)])
-    free = np.array([V0_M_S, -G_M_S2 * t])
-    for grain in (0, 1):  # touching: damped with time constant m/gamma = TAU_S, either way
-        np.testing.assert_allclose(v[grain], damped, rtol=2e-3)
-    flying = free if kind == "in_contact" else damped
-    np.testing.assert_allclose(v[2], flying, rtol=2e-3)
+    for grain in (0, 1):  # touching: damped with time constant m/gamma = TAU_S, whatever the kind
+        np.testing.assert_allclose(v[grain], _damped(t), rtol=2e-3)
+    falling = _damped(t) if kind == "all" else _free(t)
+    rising = {"all": _damped(t, RISE_M_S), "in_contact": _free(t, RISE_M_S),
+              "in_contact_or_rising": _damped_while_rising(t)}[kind]
+    np.testing.assert_allclose(v[2], falling, rtol=2e-3)
+    np.testing.assert_allclose(v[3], rising, rtol=5e-3, atol=2e-5)
