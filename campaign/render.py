@@ -21,6 +21,7 @@ from .derive import (  # noqa: F401  (stiffness_stages_pa: tests/campaign/test_s
     SETTLE_CHUNK_S,
     DerivedNumerics,
     derive_numerics,
+    diameter_range_m,
     drop_time_s,
     impact_steps,
     relaxation_rest_speed_m_s,
@@ -203,6 +204,7 @@ def bed_context(point: PointLike, run_id: str, seed: int, parent_point: PointLik
             "cooling_gamma_kg_s": mean_mass / cooling_time,
             # the relaxations from a parent keep the drag on every grain: theirs are all in contact
             "cooling_drag": "all" if relax else b.cooling_drag,
+            "floor_band_m": diameter_range_m(g)[1] / 2.0,  # a grain touching the floor has its centre below
             **_cooling_loop(point, dt, min(SETTLE_CHUNK_S, cooling_time)),
             "drop_steps": steps_for(drop_time_s(point), dt),
             "relax_from_parent": relax,

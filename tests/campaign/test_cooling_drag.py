@@ -30,13 +30,16 @@ TAU_S = 2.0e-3
 DT_S = 1.0e-6
 STEPS = 2000
 V0_M_S = 0.02
+FLOOR_BAND_M = -0.005
+"""The scene has no floor: the band that stands for a floor contact holds the fifth grain only."""
 G_M_S2 = 9.81
 
 
 def _drag_lines(kind: str, gamma_kg_s: float) -> str:
     source = ('{% from "partials/cooling_drag.j2" import cooling_drag_on with context %}'
-              "{{ cooling_drag_on(kind, gamma) }}")
-    return environment().from_string(source).render(kind=kind, gamma=gamma_kg_s, plane={"up": "z"})
+              "{{ cooling_drag_on(kind, gamma, band) }}")
+    return environment().from_string(source).render(kind=kind, gamma=gamma_kg_s, band=FLOOR_BAND_M,
+                                                    plane={"up": "z"})
 
 
 def _bed_deck(**bed) -> str:
@@ -52,10 +55,10 @@ def test_all_renders_fix_viscous_and_in_contact_the_masked_addforce():
     masked = _drag_lines("in_contact", 1.5e-6)
     assert "compute touching all contact/atom" in masked
     assert "fix cool all addforce v_dragx v_dragy v_dragz" in masked
-    assert "variable dragged atom c_touching>0" in masked
+    assert "variable dragged atom (c_touching>0)||(z<-0.005)" in masked
     assert "variable dragz atom -1.5e-06*vz*v_dragged" in masked
     assert "viscous" not in masked
-    assert "variable dragged atom (c_touching>0)||(vz>0)" in _drag_lines("in_contact_or_rising", 1.5e-6)
+    assert "variable dragged atom (c_touching>0)||(z<-0.005)||(vz>0)" in _drag_lines("in_contact_or_rising", 1.5e-6)
 
 
 def test_the_bed_deck_carries_the_drag_of_its_setting():
@@ -84,11 +87,13 @@ fix m4 all property/global coefficientFriction peratomtypepair 1 0.3
 fix m5 all property/global characteristicVelocity scalar 1
 pair_style gran model hooke tangential history
 pair_coeff * *
-# two grains touching (centre distance exactly R1 + R2, no overlap: no force), one falling, one rising
+# two grains touching (centre distance exactly R1 + R2, no overlap: no force), one falling, one rising,
+# one in the floor band (below FLOOR_BAND_M: where a grain touching the floor would be)
 create_atoms 1 single 0.0 0.0 0.0 units box
 create_atoms 1 single 0.001 0.0 0.0 units box
 create_atoms 1 single 0.006 0.0 0.0 units box
 create_atoms 1 single 0.012 0.0 0.0 units box
+create_atoms 1 single 0.018 0.0 -0.008 units box
 set group all diameter {diameter} density {density}
 velocity all set 0.0 {v0} 0.0 units box
 set atom 4 vz {rise}
@@ -115,7 +120,7 @@ def _final_velocities(tmp_path, kind: str) -> np.ndarray:
     assert result.returncode == 0, result.error
     lines = (tmp_path / "dump.v").read_text().splitlines()
     last = max(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS id vy vz"))
-    return np.array([[float(v) for v in row.split()[1:]] for row in lines[last + 1:last + 5]])
+    return np.array([[float(v) for v in row.split()[1:]] for row in lines[last + 1:last + 6]])
 
 
 def _damped(t: float, vz0: float = 0.0) -> np.ndarray:
@@ -145,3 +150,4 @@ def test_a_flying_grain_falls_at_g_and_a_touching_one_relaxes_in_tau(tmp_path, k
               "in_contact_or_rising": _damped_while_rising(t)}[kind]
     np.testing.assert_allclose(v[2], falling, rtol=2e-3)
     np.testing.assert_allclose(v[3], rising, rtol=5e-3, atol=2e-5)
+    np.testing.assert_allclose(v[4], _damped(t), rtol=2e-3)  # in the floor band: damped, whatever the kind
