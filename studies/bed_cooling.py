@@ -9,7 +9,7 @@ from bed.data) new minus reference; per V_in and over all, each splash number's 
 the impact pairs (and relative to the reference's mean). Intervals are 95% t intervals over the pairs.
 Markdown to stdout or --out.
 
-    python -m studies.bed_cooling runs/beds_in_seconds [--out FILE]
+    python -m studies.bed_cooling runs/beds_in_seconds [--reference all/2] [--out FILE]
 """
 
 from __future__ import annotations
@@ -27,7 +27,8 @@ from studies import emit
 from studies.bed_preparation import bed_packing
 
 REFERENCE = "all/2"
-"""The current beds' method label: cooling_drag/drop_time_factor."""
+"""The current beds' method label (cooling_drag/drop_time_factor): what the others are compared to,
+unless --reference names another."""
 PACKING = {"porosity": "porosity", "coordination": "coordination",
            "surface_roughness_diameters": "roughness (<d>)", "depth_diameters": "depth (<d>)"}
 COST = {"steps": "steps", "cpu_time_s": "CPU s"}
@@ -60,45 +61,47 @@ def bed_rows(ws: Path, beds: pd.DataFrame) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _paired(frame: pd.DataFrame, keys: list[str], column: str, method: str) -> tuple[Estimate, Estimate, Estimate]:
+def _paired(frame: pd.DataFrame, keys: list[str], column: str, method: str,
+            reference: str) -> tuple[Estimate, Estimate, Estimate]:
     """(reference mean, method mean, method - reference) over the keys both have."""
     wide = frame.pivot_table(index=keys, columns="method", values=column, aggfunc="mean")
-    wide = wide[[REFERENCE, method]].dropna() if method in wide and REFERENCE in wide else wide.iloc[0:0]
+    wide = wide[[reference, method]].dropna() if method in wide and reference in wide else wide.iloc[0:0]
     if wide.empty:
         nan = mean_estimate(pd.Series(dtype=float))
         return nan, nan, nan
-    return (mean_estimate(wide[REFERENCE]), mean_estimate(wide[method]),
-            mean_estimate(wide[method] - wide[REFERENCE]))
+    return (mean_estimate(wide[reference]), mean_estimate(wide[method]),
+            mean_estimate(wide[method] - wide[reference]))
 
 
-def bed_table(rows: pd.DataFrame) -> str:
+def bed_table(rows: pd.DataFrame, reference: str) -> str:
     """Per method and stage: each cost and packing measure, reference, new, paired difference."""
-    lines = ["| method | stage | measure | current (all/2) | new | new - current [95%] |", "|---|---|---|---|---|---|"]
-    for method in sorted(set(rows.method) - {REFERENCE}):
+    lines = [f"| method | stage | measure | reference ({reference}) | method | method - reference [95%] |",
+             "|---|---|---|---|---|---|"]
+    for method in sorted(set(rows.method) - {reference}):
         for stage in ("base", "relaxation"):
             sub = rows[rows.stage == stage]
             for col, label in {**COST, **PACKING}.items():
-                ref, new, diff = _paired(sub, ["bed_index"], col, method)
+                ref, new, diff = _paired(sub, ["bed_index"], col, method, reference)
                 lines.append(f"| {method} | {stage} | {label} | {_fmt(ref)} | {_fmt(new)} | {_fmt(diff)} |")
     return "\n".join(lines) + "\n"
 
 
-def splash_table(runs: pd.DataFrame) -> str:
+def splash_table(runs: pd.DataFrame, reference: str) -> str:
     """Per method, observable and V_in (and all): the paired difference over impact pairs."""
-    lines = ["| method | observable | V_in (m/s) | current mean | new - current [95%] | relative | excludes 0 |",
-             "|---|---|---|---|---|---|---|"]
-    for method in sorted(set(runs.method) - {REFERENCE}):
+    lines = [f"| method | observable | V_in (m/s) | reference ({reference}) mean | method - reference [95%] | "
+             "relative | excludes 0 |", "|---|---|---|---|---|---|---|"]
+    for method in sorted(set(runs.method) - {reference}):
         for col, label in SPLASH.items():
             for v in [*sorted(runs.incident_velocity.unique()), "all"]:
                 sub = runs if v == "all" else runs[runs.incident_velocity == v]
-                ref, _, diff = _paired(sub, ["incident_velocity", "repeat"], col, method)
+                ref, _, diff = _paired(sub, ["incident_velocity", "repeat"], col, method, reference)
                 rel = diff.value / ref.value if ref.value else float("nan")
                 excl = "yes" if diff.estimable and (diff.low > 0 or diff.high < 0) else "no"
                 lines.append(f"| {method} | {label} | {v} | {ref.value:.4g} | {_fmt(diff)} | {rel:+.1%} | {excl} |")
     return "\n".join(lines) + "\n"
 
 
-def report(ws: Path) -> str:
+def report(ws: Path, reference: str = REFERENCE) -> str:
     runs, beds = read_table(ws / "tables", "runs"), read_table(ws / "tables", "beds")
     if runs is None or beds is None:
         raise ValueError(f"{ws}: no tables/runs or tables/beds (run `campaign report` first)")
@@ -106,19 +109,21 @@ def report(ws: Path) -> str:
     rows = bed_rows(ws, beds)
     methods = dict(zip(rows.bed_id, rows.method))
     runs = runs[runs.moisture == 0].assign(method=lambda r: r.bed_id.map(methods)).dropna(subset=["method"])
-    return ("## Beds in seconds: new bed settings against the current beds, paired by seed\n\n"
-            f"Workspace `{ws}`. Per bed seed, new minus current (cooling_drag/drop_time_factor), mean [95%] "
-            "over the seeds:\n\n" + bed_table(rows)
+    return (f"## Beds in seconds: bed settings against {reference}, paired by seed\n\n"
+            f"Workspace `{ws}`. Per bed seed, each method (cooling_drag/drop_time_factor) minus {reference}, "
+            "mean [95%] over the seeds:\n\n" + bed_table(rows, reference)
             + "\nSplash numbers, paired by V_in and repeat (the same seeded impact point on the same seed's "
-            "bed), mean [95%] over the pairs:\n\n" + splash_table(runs))
+            "bed), mean [95%] over the pairs:\n\n" + splash_table(runs, reference))
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("workspace", type=Path)
+    parser.add_argument("--reference", default=REFERENCE,
+                        help=f"the method the others are compared to, cooling_drag/drop_time_factor (default {REFERENCE})")
     parser.add_argument("--out", type=Path)
     args = parser.parse_args(argv)
-    return emit(report(args.workspace), args.out)
+    return emit(report(args.workspace, args.reference), args.out)
 
 
 if __name__ == "__main__":

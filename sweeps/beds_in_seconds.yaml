@@ -1,5 +1,5 @@
-# Beds in seconds (issue 30): the base bed's cooling drag on the grains in contact only
-# (bed.cooling_drag: in_contact) and a drop of one free-fall time (bed.drop_time_factor: 1.0), against
+# Beds in seconds (issue 30): the base bed's cooling drag on the grains in contact or moving up only
+# (bed.cooling_drag: in_contact_or_rising) and a drop of one free-fall time (bed.drop_time_factor: 1.0), against
 # the dun2022 beds as they were (drag on every grain, a drop of two free-fall times), PAIRED by seed: bed
 # r is the same seeded loose packing both ways and repeat r the same impact point, so packings and
 # splash numbers are compared pair by pair. Dry, V_in 1, 4, 7 m/s, the 5 dun2022 bed seeds with 2 points
@@ -13,7 +13,7 @@ name: beds_in_seconds
 description: in-contact cooling drag and a 1.0 free-fall drop against the current beds, paired by seed, dry, V_in 1, 4, 7 m/s
 
 bed:
-  cooling_drag: in_contact
+  cooling_drag: in_contact_or_rising
   drop_time_factor: 1.0
 
 impact:
