@@ -204,7 +204,8 @@ def bed_context(point: PointLike, run_id: str, seed: int, parent_point: PointLik
             "cooling_gamma_kg_s": mean_mass / cooling_time,
             # the relaxations from a parent keep the drag on every grain: theirs are all in contact
             "cooling_drag": "all" if relax else b.cooling_drag,
-            "floor_band_m": diameter_range_m(g)[1] / 2.0,  # a grain touching the floor has its centre below
+            # a grain touching the floor (or within the neighbour skin of it) has its centre below
+            "floor_band_m": diameter_range_m(g)[1] / 2.0 + num.skin_m,
             **_cooling_loop(point, dt, min(SETTLE_CHUNK_S, cooling_time)),
             "drop_steps": steps_for(drop_time_s(point), dt),
             "relax_from_parent": relax,

@@ -30,6 +30,8 @@ TAU_S = 2.0e-3
 DT_S = 1.0e-6
 STEPS = 2000
 V0_M_S = 0.02
+SKIN_M = 1.0e-4
+"""The reach of 'in contact': within this gap of another grain (the deck's neighbour skin)."""
 FLOOR_BAND_M = -0.005
 """The scene has no floor: the band that stands for a floor contact holds the fifth grain only."""
 G_M_S2 = 9.81
@@ -37,9 +39,9 @@ G_M_S2 = 9.81
 
 def _drag_lines(kind: str, gamma_kg_s: float) -> str:
     source = ('{% from "partials/cooling_drag.j2" import cooling_drag_on with context %}'
-              "{{ cooling_drag_on(kind, gamma, band) }}")
+              "{{ cooling_drag_on(kind, gamma, band, skin) }}")
     return environment().from_string(source).render(kind=kind, gamma=gamma_kg_s, band=FLOOR_BAND_M,
-                                                    plane={"up": "z"})
+                                                    skin=SKIN_M, plane={"up": "z"})
 
 
 def _bed_deck(**bed) -> str:
@@ -53,7 +55,7 @@ def _bed_deck(**bed) -> str:
 def test_all_renders_fix_viscous_and_in_contact_the_masked_addforce():
     assert _drag_lines("all", 1.5e-6).strip() == "fix cool all viscous 1.5e-06"
     masked = _drag_lines("in_contact", 1.5e-6)
-    assert "compute touching all contact/atom" in masked
+    assert "compute touching all contact/atom skin 0.0001" in masked
     assert "fix cool all addforce v_dragx v_dragy v_dragz" in masked
     assert "variable dragged atom (c_touching>0)||(z<-0.005)" in masked
     assert "variable dragz atom -1.5e-06*vz*v_dragged" in masked
@@ -87,10 +89,10 @@ fix m4 all property/global coefficientFriction peratomtypepair 1 0.3
 fix m5 all property/global characteristicVelocity scalar 1
 pair_style gran model hooke tangential history
 pair_coeff * *
-# two grains touching (centre distance exactly R1 + R2, no overlap: no force), one falling, one rising,
+# two grains near (a gap of half the skin: no force), one falling, one rising,
 # one in the floor band (below FLOOR_BAND_M: where a grain touching the floor would be)
 create_atoms 1 single 0.0 0.0 0.0 units box
-create_atoms 1 single 0.001 0.0 0.0 units box
+create_atoms 1 single 0.00105 0.0 0.0 units box
 create_atoms 1 single 0.006 0.0 0.0 units box
 create_atoms 1 single 0.012 0.0 0.0 units box
 create_atoms 1 single 0.018 0.0 -0.008 units box
