@@ -38,8 +38,8 @@ G_M_S2 = 9.81
 
 
 def _drag_lines(kind: str, gamma_kg_s: float) -> str:
-    source = ('{% from "partials/cooling_drag.j2" import cooling_drag_on with context %}'
-              "{{ cooling_drag_on(kind, gamma, band, skin) }}")
+    source = ('{% from "partials/cooling_drag.j2" import cooling_drag_compute, cooling_drag_on with context %}'
+              "{{ cooling_drag_compute(kind, skin) }}{{ cooling_drag_on(kind, gamma, band) }}")
     return environment().from_string(source).render(kind=kind, gamma=gamma_kg_s, band=FLOOR_BAND_M,
                                                     skin=SKIN_M, plane={"up": "z"})
 
@@ -67,7 +67,9 @@ def test_the_bed_deck_carries_the_drag_of_its_setting():
     default = _bed_deck()
     masked = _bed_deck(cooling_drag="in_contact")
     assert "fix cool all viscous" in default and "contact/atom" not in default
-    assert "contact/atom" in masked and "uncompute touching" in masked
+    # the compute comes before the drop's run and stays: removing it drops the contact history
+    assert "contact/atom" in masked and "uncompute" not in masked
+    assert masked.index("compute touching") < masked.index("run 47256" if "run 47256" in masked else "\nrun ")
     # the cooling loop's drag is the only one masked: the quiet stage has none, so one addforce
     assert masked.count("fix cool all addforce") == 1
 
