@@ -169,15 +169,18 @@ class Bed(Section):
     cooling_drag: Literal[COOLING_DRAGS] = Field(
         "all",
         description="shortcut: the grains the base bed's cooling drag (cooling_time_s) acts on. all: every grain "
-        "(fix viscous); in_contact: only the grains touching another grain at that step (compute contact/atom, "
-        "the drag by fix addforce), so a grain thrown off the bed falls at g and lands before it is cooled. "
-        "Either way the drag is the same force per grain, gamma = m(<d>)/cooling_time_s times its velocity: a "
-        "grain of the mean diameter relaxes in cooling_time_s, a grain of mass m in cooling_time_s m/m(<d>). "
-        "Under all, one small grain flying above the bed sinks at its terminal speed m g/gamma (about 0.01 m/s "
-        "on dun2022) and holds the bed's top speed above settle_velocity_m_s for 30-50k steps. Measured on "
-        "dun2022 beds (docs/notebook/2026-12-24-beds-in-seconds.md, paired by seed): see there for the steps, "
-        "packing and splash numbers; the relaxations from a parent bed keep their drag on every grain "
-        "(relax_cooling_time_s). ids leave out all, the drag of every bed made before this setting existed",
+        "(fix viscous); in_contact: only a grain within the deck's neighbour skin of another grain or of the floor "
+        "(compute contact/atom skin, the drag by fix addforce), so a grain thrown off the bed falls at g and lands "
+        "before it is cooled; in_contact_or_rising: also a grain moving up, so a bounced grain is stopped on its "
+        "way up. The drag is the same force per grain in each, gamma = m(<d>)/cooling_time_s times its velocity "
+        "(a grain of the mean diameter relaxes in cooling_time_s, one of mass m in cooling_time_s m/m(<d>)). Under "
+        "all, a small grain flying above the bed sinks at m g/gamma (0.014-0.018 m/s on dun2022) and held 2 of 5 "
+        "dun2022 base beds above settle_velocity_m_s for 27-31k steps. Measured on dun2022 seeds paired with the "
+        "current beds (docs/notebook/2026-12-24-beds-in-seconds.md): in_contact_or_rising with drop_time_factor "
+        "1.0 took 11-15% fewer steps per base bed but no less CPU (the mask costs 31% more per cooling step), "
+        "with the same porosity and depth; so all stays the default. The relaxations from a parent bed keep "
+        "their drag on every grain (relax_cooling_time_s). ids leave out all, the drag of every bed made before "
+        "this setting existed",
         json_schema_extra=roles(RUNG),
     )
     drop_height_diameters: axis(Num, ge=0) = Field(
