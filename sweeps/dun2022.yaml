@@ -36,9 +36,10 @@ bed:
   settle_max_time_s: 2.0
   cooling_time_s: 5.0e-3       # "grain cooling": viscous drag of this relaxation time while settling
   # Not a cost cut: the drag only on grains in contact or moving up, after a drop of 1.0 free-fall times
-  # (bed.cooling_drag: in_contact_or_rising, drop_time_factor: 1.0) took 11-15% fewer steps per base bed
-  # on paired seeds but no less CPU (the mask costs 31% more per cooling step); the drag stays on every
-  # grain (sweeps/beds_in_seconds.yaml, docs/notebook/2026-12-24-beds-in-seconds.md).
+  # (bed.cooling_drag: in_contact_or_rising, drop_time_factor: 1.0) took 18% fewer steps per base bed on
+  # 4 paired seeds but no less CPU (the mask costs 31% more per cooling step), and N_ej fell by 22%
+  # [0.6%, 43%] over 24 paired impacts (V_in 1, 4, 7 m/s); the drag stays on every grain
+  # (sweeps/beds_in_seconds.yaml, docs/notebook/2026-12-24-beds-in-seconds.md).
   # Cost cut (bed preparation): drop and cool the loose packing at LIGGGHTS' softest E, then relax the
   # settled bed in x10 stiffness stages to the impact's E (and wet it from there). The packing it gives
   # against one settled at the impact's E: tables/beds.csv (porosity, coordination, roughness, depth).
