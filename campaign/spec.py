@@ -176,7 +176,7 @@ class Bed(Section):
         "(a grain of the mean diameter relaxes in cooling_time_s, one of mass m in cooling_time_s m/m(<d>)). Under "
         "all, a small grain flying above the bed sinks at m g/gamma (0.014-0.018 m/s on dun2022) and held 2 of 5 "
         "dun2022 base beds above settle_velocity_m_s for 27-31k steps. Measured on dun2022 seeds paired with the "
-        "current beds (docs/notebook/2026-12-24-beds-in-seconds.md): in_contact_or_rising with drop_time_factor "
+        "current beds (docs/notebook (beds in seconds)): in_contact_or_rising with drop_time_factor "
         "1.0 took 18% fewer steps per base bed (n=4) but no less CPU (the mask costs 31% more per cooling step), "
         "its relaxations were longer on 2 of 4 seeds, and N_ej over V_in 1, 4, 7 m/s fell by 22% [0.6%, 43%] "
         "(24 pairs); so all stays the default. The relaxations from a parent bed keep "
