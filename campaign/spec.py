@@ -137,6 +137,8 @@ LOOSE_PACKING_VERSIONS = (1,)
 """The loose-packing generators campaign/bedgen.py has (bed.loose_packing_version)."""
 
 BED_PREPARATIONS = ("drop", "deposit")
+COOLING_DRAGS = ("all", "in_contact", "in_contact_or_rising")
+"""bed.cooling_drag: the grains the base bed's cooling drag acts on (templates/partials/cooling_drag.j2)."""
 """How a base bed is made: dropped from its loose packing, or deposited grain by grain (bed.preparation)."""
 
 REST_MEASURES = ("speed", "mean_speed")
@@ -180,6 +182,24 @@ class Bed(Section):
     cooling_time_s: axis(Num, gt=0) = Field(
         2.0e-3,
         description="relaxation time of the viscous 'grain cooling' drag applied while settling, s",
+        json_schema_extra=roles(RUNG),
+    )
+    cooling_drag: Literal[COOLING_DRAGS] = Field(
+        "all",
+        description="shortcut: the grains the base bed's cooling drag (cooling_time_s) acts on. all: every grain "
+        "(fix viscous); in_contact: only a grain within the deck's neighbour skin of another grain or of the floor "
+        "(compute contact/atom skin, the drag by fix addforce), so a grain thrown off the bed falls at g and lands "
+        "before it is cooled; in_contact_or_rising: also a grain moving up, so a bounced grain is stopped on its "
+        "way up. The drag is the same force per grain in each, gamma = m(<d>)/cooling_time_s times its velocity "
+        "(a grain of the mean diameter relaxes in cooling_time_s, one of mass m in cooling_time_s m/m(<d>)). Under "
+        "all, a small grain flying above the bed sinks at m g/gamma (0.014-0.018 m/s on dun2022) and held 2 of 5 "
+        "dun2022 base beds above settle_velocity_m_s for 27-31k steps. Measured on dun2022 seeds paired with the "
+        "current beds (docs/notebook (beds in seconds)): in_contact_or_rising with drop_time_factor "
+        "1.0 took 18% fewer steps per base bed (n=4) but no less CPU (the mask costs 31% more per cooling step), "
+        "its relaxations were longer on 2 of 4 seeds, and N_ej over V_in 1, 4, 7 m/s fell by 22% [0.6%, 43%] "
+        "(24 pairs); so all stays the default. The relaxations from a parent bed keep "
+        "their drag on every grain (relax_cooling_time_s). ids leave out all, the drag of every bed made before "
+        "this setting existed",
         json_schema_extra=roles(RUNG),
     )
     drop_height_diameters: axis(Num, ge=0) = Field(
