@@ -67,7 +67,9 @@ validate: setup
 reproduction: setup
 	mkdir -p runs
 	$(BIN)/python -m studies.reproduction --monolayer runs/dun2022 --disks runs/dun2022_disks \
-	  --bond-scan runs/bond_scan --out docs/reproduction.md --counts-out runs/scorecard_counts.md
+	  --bond-scan runs/bond_scan --variant constant_ca=runs/bond_scan_constant_ca \
+	  --variant inviscid=runs/bond_scan_inviscid --variant washino_paper=runs/bond_scan_washino_paper \
+	  --out docs/reproduction.md --counts-out runs/scorecard_counts.md
 	$(BIN)/python scripts/splice_block.py docs/guide/reproduction.md scorecard_counts runs/scorecard_counts.md
 
 # the generated docs: the sweep reference and JSON schema (campaign schema, from campaign/spec.py), the

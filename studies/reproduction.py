@@ -288,11 +288,14 @@ def title_section(workspaces: dict[str, Workspace], generated: str) -> list[str]
             "**monolayer**, spheres whose centres lie in one plane with the physical surface tension of water, "
             f"so that a liquid bridge at contact pulls about 79 grain weights (Bond ~79; {recorded_note(mono)}), "
             "and the **disks**, the paper's own PFC 2D regime of disks of unit thickness under its linear contact "
-            "law at 1e-3 of its k_n, not shown converged in stiffness (sweeps/dun2022_disks.yaml says why), whose "
+            "law at 1e-3 of its k_n, where its stiffness ladder has converged for e_r, N_ej and V_ej (sweeps/"
+            "dun2022_disks.yaml gives the paired check against 1e-2), whose "
             f"disk masses make the same bridge about 1% of a grain weight (Bond ~0.012; {recorded_note(disks)}). "
             "A **Bond-number scan** of the monolayer (V_in 1, 5, 7 m/s; w 0 and 0.03; Bond 0.012, 0.1, 1, 10, "
             "79, every Bond number on the same dry impacts) asks whether any cohesion strength reproduces "
-            f"what the physical one does not. The workspaces were made by {made}; this page by "
+            "what the physical one does not, and its **cohesion variants** (the viscosity scaled with the "
+            "surface tension, no viscosity, the paper's formation rule and bridge volume) what part of the "
+            f"bridge does it. The workspaces were made by {made}; this page by "
             f"`make reproduction` (`python -m studies.reproduction`), generated {generated}.", ""]
 
 
