@@ -62,14 +62,14 @@ def viscous_timestep_problems(point: PointLike, relaxed: bool = False) -> list[s
     """A wet point whose time step (its own: an impact's, or a bed's with `relaxed` as derive_numerics
     takes it) is above what the smallest pair's bridge drag needs; empty for a dry point or one that holds."""
     point = as_point(point)
+    dmin, _ = diameter_range_m(point.grains)
+    if dmin <= 0:
+        return []  # no smallest grain, so no bridge to size: numerics_problems says why
     if bridge_volume_problems(point):
         return []  # no bridge to drag: liquid.bridge_volume_problems says why (a volume below the binary's floor)
     block = capillary_block(point)
     if block is None or block.viscosity_pa_s == 0:
         return []
-    dmin, _ = diameter_range_m(point.grains)
-    if dmin <= 0:
-        return []  # numerics_problems says why
     geometry = point.shortcuts.geometry
     mass = grain_mass_kg(dmin, point.grains.density_kg_m3, geometry)
     dt = derive_numerics(point, relaxed).timestep_s

@@ -108,6 +108,8 @@ CASES: list[tuple[str, str | bytes, str]] = [
     ("angle 90", mutate(**{"impact.incident_angle_deg": 90}), "impact.incident_angle_deg"),
     ("moisture 0.5", mutate(**{"liquid.moisture": 0.5}), "liquid.moisture"),
     ("moisture 5e-324", mutate(**{"liquid.moisture": [5e-324]}), "liquid.moisture: w = 4.94e-324 gives the mean pair a bridge"),
+    ("wet grains whose size range reaches zero", mutate(**{"grains.diameter_std_m": 1.0}),
+     "grains.truncation_sigma: mean - truncation_sigma * std must be > 0"),
     ("moisture too small for a bridge", mutate(**{"liquid.moisture": [1e-9]}), "below the 1e-17 m^3 under which LIGGGHTS"),
     ("t_end 1e300 s", mutate(**{"impact.t_end_s": 1e300}), "impact.t_end_s: 1e+300 s at the time step"),
     ("t_end past INT_MAX steps", mutate(**{"impact.t_end_s": 1e4}), "more than 2147483647 (INT_MAX"),
