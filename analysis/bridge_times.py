@@ -39,32 +39,43 @@ def bridged(x: float, z: float, r: float, others: pd.DataFrame, length_m: float,
     return bool(np.any(near & (gap < sc)))
 
 
-def _frames_at(full: list[tuple[float, pd.DataFrame]], motion: pd.DataFrame, t: float) -> pd.DataFrame:
-    """Every grain's place at motion time t: the latest full snapshot, moved to where the motion dump has it."""
-    base = next((f for ft, f in reversed(full) if ft <= t + 1e-12), full[0][1])
-    moving = motion[np.isclose(motion.time.to_numpy(), t)].set_index("id")[["x", "z", "radius"]]
-    rest = base.set_index("id")[["x", "z", "radius"]]
+def _frames_at(rests: list[tuple[float, pd.DataFrame]], moving: pd.DataFrame, t: float) -> pd.DataFrame:
+    """Every grain's place at motion time t: the latest full snapshot (`rests`: each snapshot's time and
+    its grains indexed by id), moved to where the motion dump's sample at t (`moving`) has them."""
+    rest = next((f for ft, f in reversed(rests) if ft <= t + 1e-12), rests[0][1])
+    moving = moving.set_index("id")[["x", "z", "radius"]]
     return pd.concat([rest.drop(index=rest.index.intersection(moving.index)), moving])
 
 
 def rupture_times(ctx: ImpactContext, ids) -> pd.DataFrame:
     """For each grain id in `ids` (the run's ejected grains): when its last bed bridge broke (its first
-    motion sample free of every bridge) and whether it never was free (a cluster that flew together)."""
+    motion sample free of every bridge) and whether it never was free (a cluster that flew together).
+    A grain is looked at until its first free sample: the later ones cannot change its answer, and
+    skipping them keeps the report's cost near the few samples an ejectum takes to come free."""
     block = ctx.statepoint.get("capillary") or {}
     sc_mean = block.get("rupture_distance_mean_m")
     ids = [int(i) for i in ids]
     if sc_mean is None or not ids:
         return pd.DataFrame(columns=COLUMNS)
     r_mean = ctx.diameter_m / 2.0
-    full = [(s.timestep * ctx.dt_s, to_plane(s.atoms, ctx.geometry)) for s in ctx.full]
+    rests = [(s.timestep * ctx.dt_s, to_plane(s.atoms, ctx.geometry).set_index("id")[["x", "z", "radius"]])
+             for s in ctx.full]
     motion = ctx.motion
-    samples: dict[int, list[tuple[float, bool]]] = {i: [] for i in ids}
+    at_time = dict(tuple(motion.groupby("time", sort=True)))
+    first_free: dict[int, float] = {}
+    seen: set[int] = set()
     for t, rows in motion[motion.id.isin(ids)].groupby("time", sort=True):
-        everyone = _frames_at(full, motion, float(t))
+        rows = rows[~rows.id.isin(list(first_free))]
+        if rows.empty:
+            continue
+        everyone = _frames_at(rests, at_time[t], float(t))
         for row in rows.itertuples():
-            held = bridged(row.x, row.z, row.radius, everyone, ctx.length_m, sc_mean, r_mean)
-            samples[int(row.id)].append((float(t), held))
-    return pd.DataFrame([{"id": i, **_last_rupture(samples[i])} for i in ids], columns=COLUMNS)
+            seen.add(int(row.id))
+            if not bridged(row.x, row.z, row.radius, everyone, ctx.length_m, sc_mean, r_mean):
+                first_free[int(row.id)] = float(t)
+    return pd.DataFrame([{"id": i, **_last_rupture(
+        [(first_free[i], False)] if i in first_free else [(math.nan, True)] * (i in seen))} for i in ids],
+        columns=COLUMNS)
 
 
 def _last_rupture(samples: list[tuple[float, bool]]) -> dict:
