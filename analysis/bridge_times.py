@@ -62,20 +62,19 @@ def rupture_times(ctx: ImpactContext, ids) -> pd.DataFrame:
              for s in ctx.full]
     motion = ctx.motion
     at_time = dict(tuple(motion.groupby("time", sort=True)))
-    first_free: dict[int, float] = {}
-    seen: set[int] = set()
+    samples: dict[int, list[tuple[float, bool]]] = {i: [] for i in ids}
+    free: set[int] = set()
     for t, rows in motion[motion.id.isin(ids)].groupby("time", sort=True):
-        rows = rows[~rows.id.isin(list(first_free))]
+        rows = rows[~rows.id.isin(list(free))]
         if rows.empty:
             continue
         everyone = _frames_at(rests, at_time[t], float(t))
         for row in rows.itertuples():
-            seen.add(int(row.id))
-            if not bridged(row.x, row.z, row.radius, everyone, ctx.length_m, sc_mean, r_mean):
-                first_free[int(row.id)] = float(t)
-    return pd.DataFrame([{"id": i, **_last_rupture(
-        [(first_free[i], False)] if i in first_free else [(math.nan, True)] * (i in seen))} for i in ids],
-        columns=COLUMNS)
+            held = bridged(row.x, row.z, row.radius, everyone, ctx.length_m, sc_mean, r_mean)
+            samples[int(row.id)].append((float(t), held))
+            if not held:
+                free.add(int(row.id))
+    return pd.DataFrame([{"id": i, **_last_rupture(samples[i])} for i in ids], columns=COLUMNS)
 
 
 def _last_rupture(samples: list[tuple[float, bool]]) -> dict:
