@@ -32,19 +32,45 @@ def pair_rupture_distance_m(sc_mean_m: float, r_mean_m: float, r1: np.ndarray | 
 def bridged(x: float, z: float, r: float, others: pd.DataFrame, length_m: float, sc_mean_m: float,
             r_mean_m: float) -> bool:
     """Whether a grain at (x, z) of radius r lies within S_c of any of `others` (x periodic over length_m)."""
-    dx = np.mod(others.x.to_numpy() - x + length_m / 2.0, length_m) - length_m / 2.0
-    gap = np.hypot(dx, others.z.to_numpy() - z) - r - others.radius.to_numpy()
-    near = gap > -0.5 * r  # leave out the grain itself (its own row, gap = -2 r)
-    sc = pair_rupture_distance_m(sc_mean_m, r_mean_m, r, others.radius.to_numpy())
-    return bool(np.any(near & (gap < sc)))
+    grain = np.array([[x, z, r]])
+    return bool(_held(grain, others[["x", "z", "radius"]].to_numpy(float), length_m, sc_mean_m, r_mean_m)[0])
 
 
-def _frames_at(rests: list[tuple[float, pd.DataFrame]], moving: pd.DataFrame, t: float) -> pd.DataFrame:
-    """Every grain's place at motion time t: the latest full snapshot (`rests`: each snapshot's time and
-    its grains indexed by id), moved to where the motion dump's sample at t (`moving`) has them."""
-    rest = next((f for ft, f in reversed(rests) if ft <= t + 1e-12), rests[0][1])
-    moving = moving.set_index("id")[["x", "z", "radius"]]
-    return pd.concat([rest.drop(index=rest.index.intersection(moving.index)), moving])
+def _held(grains: np.ndarray, others: np.ndarray, length_m: float, sc_mean_m: float, r_mean_m: float) -> np.ndarray:
+    """Per row (x, z, radius) of `grains`: whether it lies within S_c of any row of `others` (x periodic
+    over length_m); a grain's own row (gap -2 r) is not a bridge."""
+    x, z, r = (grains[:, k, None] for k in range(3))
+    dx = np.mod(others[None, :, 0] - x + length_m / 2.0, length_m) - length_m / 2.0
+    gap = np.hypot(dx, others[None, :, 1] - z) - r - others[None, :, 2]
+    sc = pair_rupture_distance_m(sc_mean_m, r_mean_m, r, others[None, :, 2])
+    return np.any((gap > -0.5 * r) & (gap < sc), axis=1)
+
+
+class _Scene:
+    """Every grain's place at each motion sample, as arrays: the latest full snapshot (every grain,
+    sorted by id) with the grains the motion dump has at that time moved to where it has them."""
+
+    def __init__(self, ctx: ImpactContext):
+        self.rest_times = np.array([s.timestep * ctx.dt_s for s in ctx.full])
+        self.rests = []
+        for s in ctx.full:
+            atoms = to_plane(s.atoms, ctx.geometry).sort_values("id")
+            self.rests.append((atoms.id.to_numpy(np.int64), atoms[["x", "z", "radius"]].to_numpy(float)))
+        motion = ctx.motion.sort_values(["time", "id"], kind="stable")
+        self.times = motion.time.to_numpy(float)
+        self.ids = motion.id.to_numpy(np.int64)
+        self.xzr = motion[["x", "z", "radius"]].to_numpy(float)
+
+    def sample(self, t: float) -> slice:
+        """The motion dump's rows at time t."""
+        return slice(int(np.searchsorted(self.times, t, "left")), int(np.searchsorted(self.times, t, "right")))
+
+    def everyone(self, t: float, rows: slice) -> np.ndarray:
+        """(x, z, radius) of every grain at motion time t: before the first full snapshot, the first one."""
+        k = max(int(np.searchsorted(self.rest_times, t + 1e-12, "right")) - 1, 0)
+        rest_ids, rest = self.rests[k]
+        kept = ~np.isin(rest_ids, self.ids[rows], assume_unique=True)
+        return np.concatenate([rest[kept], self.xzr[rows]])
 
 
 def rupture_times(ctx: ImpactContext, ids) -> pd.DataFrame:
@@ -58,22 +84,20 @@ def rupture_times(ctx: ImpactContext, ids) -> pd.DataFrame:
     if sc_mean is None or not ids:
         return pd.DataFrame(columns=COLUMNS)
     r_mean = ctx.diameter_m / 2.0
-    rests = [(s.timestep * ctx.dt_s, to_plane(s.atoms, ctx.geometry).set_index("id")[["x", "z", "radius"]])
-             for s in ctx.full]
-    motion = ctx.motion
-    at_time = dict(tuple(motion.groupby("time", sort=True)))
+    scene = _Scene(ctx)
     samples: dict[int, list[tuple[float, bool]]] = {i: [] for i in ids}
-    free: set[int] = set()
-    for t, rows in motion[motion.id.isin(ids)].groupby("time", sort=True):
-        rows = rows[~rows.id.isin(list(free))]
-        if rows.empty:
+    looked_at = np.isin(scene.ids, ids)
+    grains, grain_of_row = np.unique(scene.ids, return_inverse=True)
+    free = np.zeros(len(grains), bool)  # per grain of the motion dump: free at an earlier sample
+    for t in np.unique(scene.times[looked_at]):
+        rows = scene.sample(float(t))
+        wanted = np.flatnonzero(looked_at[rows] & ~free[grain_of_row[rows]]) + rows.start
+        if not len(wanted):
             continue
-        everyone = _frames_at(rests, at_time[t], float(t))
-        for row in rows.itertuples():
-            held = bridged(row.x, row.z, row.radius, everyone, ctx.length_m, sc_mean, r_mean)
-            samples[int(row.id)].append((float(t), held))
-            if not held:
-                free.add(int(row.id))
+        held = _held(scene.xzr[wanted], scene.everyone(float(t), rows), ctx.length_m, sc_mean, r_mean)
+        for grain, h in zip(scene.ids[wanted], held):
+            samples[int(grain)].append((float(t), bool(h)))
+        free[grain_of_row[wanted[~held]]] = True
     return pd.DataFrame([{"id": i, **_last_rupture(samples[i])} for i in ids], columns=COLUMNS)
 
 

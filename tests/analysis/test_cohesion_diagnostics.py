@@ -4,6 +4,7 @@ times of ejecta and the bridges pulling across a gap."""
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
@@ -11,7 +12,7 @@ import pytest
 from scipy import integrate
 
 from analysis import capillary, escape
-from analysis.bridge_times import _last_rupture, bridged, pair_rupture_distance_m
+from analysis.bridge_times import _last_rupture, bridged, pair_rupture_distance_m, rupture_times
 from analysis.figures import FIGURE_FILES
 from analysis.figures.bridges import KIND, separated_bridges
 from analysis.figures.escape import fig_escape_filter, regimes
@@ -64,6 +65,38 @@ def test_the_last_bed_bridge_breaks_at_the_first_sample_free_of_bridges():
     cluster = _last_rupture([(0.0, True), (1.0, True)])
     assert cluster["never_free"] and math.isnan(cluster["rupture_time_s"])
     assert _last_rupture([(0.5, False)])["rupture_time_s"] == 0.5
+
+
+def _scene(full, motion, s_c, length):
+    """An ImpactContext's few parts that rupture_times reads: snapshots every 1 s, motion rows (id, x, z, time)."""
+    snaps = [SimpleNamespace(timestep=int(t), atoms=pd.DataFrame(a, columns=["id", "x", "z"]).assign(radius=R))
+             for t, a in full]
+    return SimpleNamespace(statepoint={"capillary": {"rupture_distance_mean_m": s_c}}, diameter_m=2 * R,
+                           full=snaps, dt_s=1.0, geometry="monolayer", length_m=length,
+                           motion=pd.DataFrame(motion, columns=["id", "x", "z", "time"]).assign(radius=R))
+
+
+def test_rupture_times_read_the_first_free_sample_against_moved_and_resting_neighbours():
+    s_c, length = 0.4 * R, 100 * R
+    touching, apart = 2 * R + 0.5 * s_c, 2 * R + 2 * s_c
+    rest = [(1, 0.0, 0.0), (2, touching, 0.0), (3, 40 * R, 0.0), (4, 40 * R + touching, 0.0), (5, 80 * R, 0.0),
+            (6, 80 * R + touching, 0.0)]
+    # grain 2 rises off grain 1 (free at t = 2, then lands back on it); 3 and 4 fly off together, never
+    # apart; 5 rests held by 6 until 6 moves away at t = 1 (only the motion dump knows where 6 is then)
+    motion = [(2, touching, 0.0, 1.0), (2, touching, apart, 2.0), (2, touching, 0.0, 3.0),
+              (3, 40 * R, 3 * R, 1.0), (4, 40 * R + touching, 3 * R, 1.0),
+              (3, 40 * R, 9 * R, 2.0), (4, 40 * R + touching, 9 * R, 2.0),
+              (5, 80 * R, 0.0, 0.0), (6, 80 * R + apart, 0.0, 1.0), (5, 80 * R, 0.0, 1.0)]
+    ctx = _scene([(0, rest)], motion, s_c, length)
+    out = rupture_times(ctx, [2, 3, 4, 5]).set_index("id")
+    assert out.loc[2, "rupture_time_s"] == 2.0 and not out.loc[2, "never_free"]  # landing again is a new bridge
+    assert out.loc[[3, 4], "never_free"].all() and out.loc[[3, 4], "rupture_time_s"].isna().all()
+    assert out.loc[5, "rupture_time_s"] == 1.0  # held by 6 where the snapshot has it, free where the dump has it
+    # across the periodic edge: grain 2 sits at x = length - touching + its neighbour at 0: held, then free
+    wrap = [(2, length - touching, 0.0, 1.0), (2, length - apart, 0.0, 2.0)]
+    ctx = _scene([(0, [(1, 0.0, 0.0), (2, length - touching, 0.0)])], wrap, s_c, length)
+    assert rupture_times(ctx, [2]).rupture_time_s.tolist() == [2.0]
+    assert rupture_times(_scene([(0, rest)], motion, None, length), [2]).empty  # a dry run: no bridges
 
 
 def test_only_a_pull_across_a_gap_is_a_separated_bridge(tmp_path):
