@@ -122,6 +122,15 @@ def _parser() -> argparse.ArgumentParser:
                      help="only rebuild the screen's tables, figure and screen_best.yaml from what has finished")
     add_executor_arguments(scr, "campaign screen --no-run")
     _bed_store_flag(scr)
+    cal = with_sweep("calibrate", "run the rounds of the screen's Bayesian calibration (screen.calibrate) "
+                     "and write tables/calibration.csv, calibration_posterior.csv and calibration_best.yaml")
+    cal.add_argument("-j", "--jobs", type=int, default=usable_cpus(),
+                     help="LIGGGHTS processes at a time (default: the CPUs this process may use)")
+    cal.add_argument("--no-run", action="store_true",
+                     help="only rebuild the calibration's tables, figure and calibration_best.yaml from what has "
+                     "finished (the rounds it reaches)")
+    add_executor_arguments(cal, "campaign calibrate --no-run")
+    _bed_store_flag(cal)
     conv.add_argument("--reference", metavar="RUNG", default=None,
                       help="compare with this rung where the sweep compares with the faithful one (when the "
                       "faithful rung could not be afforded, the stiffest rung that ran); rungs with their own "

@@ -17,6 +17,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from analysis.claims import claims_table, claims_text
@@ -332,6 +333,51 @@ def cmd_screen(plan: Plan, root: Path, args: argparse.Namespace) -> int:
     print(out["screen_ranking"].head(5).to_string(index=False))
     print(f"\ntables: {ws.tables_dir}/screen.csv, screen_ranking.csv, screen_design.csv; figure: {out['figure']}; "
           f"best set: {out['best']} (parameter set {out['best_row']})")
+    return code
+
+
+def cmd_calibrate(plan: Plan, root: Path, args: argparse.Namespace) -> int:
+    """The screen's calibration rounds (campaign/calibrate.py), each run as a campaign (resumable), then
+    tables/calibration.csv, tables/calibration_posterior.csv, figures/calibration.png, calibration_best.yaml."""
+    from analysis.tables import read_table
+
+    from .calibrate import calibration_plan, evaluate, round_units, write_calibration
+
+    sweep = plan.sweep
+    if sweep.screen is None or sweep.screen.calibrate is None:
+        raise UsageError(f"{args.sweep} has no screen.calibrate: block (the screened ranges to calibrate)")
+    if args.workspace is None:  # its own workspace: the screen's tables/runs stay the screen's
+        root = root.with_name(f"{root.name}_calibration")
+    ws = _store_workspace(root, args)
+    executor = executor_for(args, tables_command="calibrate --no-run")
+    cal = sweep.screen.calibrate
+    units: list = []
+    code, evaluated, cp = EXIT_OK, None, None
+    for r in range(cal.rounds):
+        units.append(round_units(sweep, r, evaluated))
+        cp = calibration_plan(sweep, units)
+        print(f"calibrate: round {r + 1} of {cal.rounds}: {len(units[-1])} new parameter sets; "
+              f"{len(cp.plan.impacts)} impacts on {len(cp.plan.beds)} beds in all", file=sys.stderr)
+        if args.no_run:
+            with ws.lock():
+                _tables_after(cp.plan, ws, by="calibrate")
+        else:
+            require_templates()
+            code = max(code, _run_plan(cp.plan, ws, executor, args))
+            if not all(is_done(ws, i) for i in cp.plan.impacts) and not executor.in_process:
+                return code  # a scheduler's jobs: run the command again when they are done
+        runs = read_table(ws.tables_dir, "runs")
+        evaluated = evaluate(sweep, cp.membership, runs if runs is not None else pd.DataFrame(), len(cp.rows),
+                             cp.unit, sweep.screen.bootstrap)
+        if not any(np.isfinite(v).sum() >= 2 for v in evaluated.values.values()):
+            print(f"campaign: round {r + 1}: fewer than 2 parameter sets with a value; the calibration stops",
+                  file=sys.stderr)
+            return EXIT_RUN_FAILED
+    out = write_calibration(sweep, cp, evaluated, ws, Path(args.sweep))
+    print(out["posterior"].drop(columns=["source"]).to_string(index=False))
+    print("\nemulated targets at the MAP:\n" + out["predicted"].to_string(index=False))
+    print(f"\ntables: {ws.tables_dir}/calibration.csv, calibration_posterior.csv; figure: {out['figure']}; "
+          f"the MAP set: {out['best']}")
     return code
 
 

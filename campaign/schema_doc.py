@@ -22,7 +22,17 @@ from pydantic.fields import FieldInfo
 from analysis.datadict import unit_of_name
 
 from .roles import NOT_BASE_BED, NOT_BED, NOT_RUN, RUNG, RUNG_RESTRICTABLE, WET_ONLY
-from .spec import SECTION_MODELS, AdaptiveRule, Convergence, Rung, Screen, ScreenParameter, ScreenTarget, Sweep
+from .spec import (
+    SECTION_MODELS,
+    AdaptiveRule,
+    Convergence,
+    Rung,
+    Screen,
+    ScreenCalibration,
+    ScreenParameter,
+    ScreenTarget,
+    Sweep,
+)
 
 SCHEMA_ID = "https://campaign.invalid/sweep.schema.json"
 """The `$id` the written schema carries: a name, never fetched (.invalid is reserved for that)."""
@@ -193,7 +203,7 @@ def markdown() -> str:
            *field_rows({"extends": None, **Sweep.model_fields}, top, ""), ""]
     blocks = [*SECTION_MODELS.items(), ("impact.repeats.adaptive", AdaptiveRule), ("convergence", Convergence),
               ("convergence.rungs[]", Rung), ("screen", Screen), ("screen.parameters.<setting>", ScreenParameter),
-              ("screen.targets[]", ScreenTarget)]
+              ("screen.targets[]", ScreenTarget), ("screen.calibrate", ScreenCalibration)]
     for name, model in blocks:
         out += [f"## `{name}`", "", _doc(model), "",
                 *field_rows(model.model_fields, defs[model.__name__]["properties"], f"{name}."), ""]

@@ -22,15 +22,21 @@ from .spec import Sweep, rung_sweep
 @dataclass
 class ScreenPlan:
     plan: Plan
-    rows: list[DesignRow]
     membership: pd.DataFrame
     """One line per (design row, impact): row, run_id, repeat, incident_velocity_m_s, moisture."""
+    rows: list[DesignRow]
 
 
 def screen_plan(sweep: Sweep) -> ScreenPlan:
-    """The union of every design row's plan; impacts ordered by repeat, then row, so a screen stopped
-    early holds whole impact points across the rows rather than whole rows."""
+    """The union of every design row's plan (screen_plan_of)."""
     rows = design(sweep)
+    return ScreenPlan(*screen_plan_of(sweep, rows), rows)
+
+
+def screen_plan_of(sweep: Sweep, rows: list[DesignRow]) -> tuple[Plan, pd.DataFrame]:
+    """The union of the rows' plans and the membership (one line per row and impact); impacts ordered
+    by repeat, then row, so a screen stopped early holds whole impact points across the rows rather
+    than whole rows."""
     beds: dict[str, BedRun] = {}
     impacts: dict[str, tuple[tuple[int, int], ImpactRun]] = {}
     members = []
@@ -47,7 +53,7 @@ def screen_plan(sweep: Sweep) -> ScreenPlan:
                             "moisture": run.point["liquid"]["moisture"]})
     ordered = [run for _, run in sorted(impacts.values(), key=lambda item: item[0])]
     merged = Plan(sweep=sweep, beds=list(beds.values()), impacts=ordered, axes={})
-    return ScreenPlan(merged, rows, pd.DataFrame(members))
+    return merged, pd.DataFrame(members)
 
 
 def design_frame(rows: list[DesignRow]) -> pd.DataFrame:

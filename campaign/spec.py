@@ -753,6 +753,20 @@ class ScreenTarget(Section):
         return self
 
 
+class ScreenCalibration(Section):
+    """`campaign calibrate`: a Bayesian calibration of two or three of the screened ranges against the
+    screen's targets (analysis/calibration.py): rounds of parameter sets, the first space-filling, the
+    next drawn from the posterior so far. Every setting it does not calibrate keeps the sweep's value."""
+
+    parameters: list[str] = Field(min_length=1, max_length=4, description="screened settings with a range "
+                                  "(screen.parameters) to calibrate; the screen's table says which matter")
+    rounds: Whole = Field(3, ge=1, le=10, description="rounds of parameter sets; each after the first is "
+                          "drawn from the posterior of every set run before it")
+    sets_per_round: Whole = Field(6, ge=2, le=64, description="parameter sets per round")
+    candidates: Whole = Field(4096, ge=256, le=65536, description="the scrambled-Sobol cloud the posterior "
+                              "is weighted on (its resolution over the box)")
+
+
 class Screen(Section):
     """`campaign screen`: which unstated choices move the numbers (Morris elementary effects for ranges,
     a 2-level fractional factorial for discrete choices), and which parameter set comes nearest the
@@ -771,6 +785,8 @@ class Screen(Section):
                                         "parameter sets are ranked against (tables/screen_ranking.csv)")
     bootstrap: Whole = Field(200, ge=10, le=10_000, description="bootstrap resamples of the impact points "
                              "for the intervals of mu*, mu and sigma")
+    calibrate: ScreenCalibration | None = Field(None, description="the ranges `campaign calibrate` "
+                                                "calibrates against the targets, and its rounds")
 
     @model_validator(mode="after")
     def _even_levels(self) -> Screen:
@@ -779,6 +795,16 @@ class Screen(Section):
         names = [t.name for t in self.targets]
         if len(set(names)) < len(names):
             raise ValueError(f"targets: names must be unique, got {names}")
+        if self.calibrate is not None:
+            ranges = [k for k, p in self.parameters.items() if p.range is not None]
+            wrong = [k for k in self.calibrate.parameters if k not in ranges]
+            if wrong:
+                raise ValueError(f"calibrate.parameters: {wrong} are not screened ranges; calibrate some of "
+                                 f"{ranges}")
+            if len(set(self.calibrate.parameters)) < len(self.calibrate.parameters):
+                raise ValueError(f"calibrate.parameters: names must be unique, got {self.calibrate.parameters}")
+            if not self.targets:
+                raise ValueError("calibrate: needs targets (the paper's numbers the posterior is conditioned on)")
         return self
 
 

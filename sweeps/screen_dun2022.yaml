@@ -4,12 +4,11 @@
 # `campaign screen sweeps/screen_dun2022.yaml -j 2` runs it; docs/guide/screen.md says what it writes.
 #
 # Choices the schema cannot express yet (not screened here):
-# - k_t/k_n (the paper's lambda): LIGGGHTS' hooke model sets k_t = k_n (2/7 k_n with ktToKnUser);
-#   no setting chooses it (hooke/stiffness would, /work/shared/notes/liggghts-3.8.0-facts.md sec. 2).
-# - the tangential damping: hooke's gamma_t = gamma_n (tangential_damping on); no setting scales it.
-# - when V_ej and P are read (analysis.ejection_speed_definition: launch, all_left, t_end): an analysis
-#   definition applied to the dumps, so two parameter sets differing in it are one run; a screen of
-#   definitions needs the report to analyse one run several ways, which it does not yet.
+# - a critical tangential dashpot (the paper's formulas): hooke allows gamma_t = gamma_n or none
+#   (material.tangential_damping below) and k_t = k_n or 2/7 k_n (material.tangential_stiffness below).
+# - when V_ej is read within one run (analysis.ejection_speed_definition: launch, all_left, t_end): an
+#   analysis definition applied to the dumps, so two parameter sets differing in it are one run;
+#   impact.t_end_s below is screened (0.05 s in the paper's method, 0.15 s in its captions).
 # - the fraction of contacts that carry a bridge (only "one bridge per `coordination` contacts" and the
 #   paper's fixed volume are expressible: liquid.bridge_volume below).
 extends: dun2022.yaml
