@@ -45,3 +45,10 @@ def test_the_precision_rule_stops_a_precise_case_before_a_noisy_one():
                                                 observables=["n_ej"]))
     assert max(used[c] for c in used if c.endswith("0.03")) == 8
     assert min(used[c] for c in used if c.endswith("0.0")) < 8
+
+
+def test_round_points_stop_each_case_at_its_own_count():
+    rule = AdaptiveRule(max_points=8, rounds=4, stop_on="verdicts")
+    rounds = R.round_points(rule, {"a": 4, "b": 8})
+    assert rounds == [{"a": 2, "b": 2}, {"a": 4, "b": 4}, {"a": 4, "b": 6}, {"a": 4, "b": 8}]
+    assert R.round_points(rule, {"a": 4, "b": 4}) == rounds[:2]  # no round after every case has stopped
