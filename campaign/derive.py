@@ -211,10 +211,23 @@ def numerics_problems(point: PointLike) -> list[str]:
             f"{physics.MAX_STABLE_TIMESTEP_FRACTION:g} (0.1 keeps a binary collision's restitution "
             f"within {physics.RESTITUTION_TOLERANCE_AT_TENTH:.1%}, measured by make bench)"
         )
+    problems += _damped_step_problems(point, "numerics.timestep_fraction", frac)
     if point.numerics.characteristic_velocity_m_s < 0.01:
         problems.append("numerics.characteristic_velocity_m_s: LIGGGHTS requires >= 0.01 m/s")
     problems += _geometry_problems(point)
     return problems
+
+
+def _damped_step_problems(point: Point, field: str, fraction: float) -> list[str]:
+    """A time step too long for hooke's tangential dashpot at a low restitution (physics.DAMPED_TIMESTEP_LIMIT)."""
+    e = point.material.restitution_coefficient
+    below, limit = physics.DAMPED_TIMESTEP_LIMIT
+    if (e >= below or point.numerics.contact_law != "hooke" or point.material.tangential_damping == "off"
+            or fraction <= limit):
+        return []
+    return [f"{field}: {fraction:g} of t_c is too long at material.restitution_coefficient {e:g}: below e = {below:g} "
+            f"hooke's tangential dashpot makes a bed at rest jitter (measured at e 0.633 and 0.2); use a value <= "
+            f"{limit:g}, or material.tangential_damping: off"]
 
 
 MIN_DUMP_STEPS = 10
@@ -435,6 +448,9 @@ def bed_step_problems(point: PointLike, relaxed: bool, parent_point: PointLike |
         parent_youngs_pa = derive_numerics(parent).youngs_modulus_pa
         loops = [(dt, cooling) for _, dt in stage_timesteps(point, num, parent_youngs_pa)] + loops
     problems: list[str | None] = []
+    step_field = ("bed.relax_timestep_fraction" if relaxed and point.bed.relax_timestep_fraction is not None
+                  else "bed.settle_timestep_fraction")
+    problems += _damped_step_problems(point, step_field, num.timestep_fraction)
     total = 0.0
     if not relaxed:
         drop = drop_time_s(point)

@@ -20,6 +20,16 @@ in a packed bed has several contacts in series and parallel, which raises its hi
 Debian binary a settled bed stays quiet up to about t_c/4 and heats at t_c/3 (facts file section 7).
 """
 
+DAMPED_TIMESTEP_LIMIT = (0.75, 0.1)
+"""(restitution, fraction): below this restitution the time step may be at most this fraction of t_c.
+hooke's tangential dashpot (gamma_t = gamma_n) acts on the tangential-rotational mode, about 1.9 times as
+fast as the normal one for spheres, and a stronger dashpot narrows an explicit integrator's stable step.
+Measured on a settled 1000-grain bed (d 0.35 mm) relaxed to E 3.67e7 Pa: at e 0.633 and 0.2 t_c 80-200
+grains inside the bed kept jittering at 1e-4 to 9e-4 m/s for 0.25 s under the cooling drag; the same
+deck settled within 0.045 s at 0.1 t_c, with tangential_damping off, or at e 0.9; at e 0.767 and 0.2 t_c
+another bed settled in 0.8 CPU s (docs/notebook/2026-12-24-screen.md, "The low-e beds that did not settle")."""
+
+
 RESTITUTION_TOLERANCE_AT_TENTH = 0.025
 """Relative error of a binary collision's restitution at dt = t_c/10, over every phase of the contact
 onset within a step: `make bench` measured 0.882 to 0.918 for a set 0.9 (mean 0.90)."""

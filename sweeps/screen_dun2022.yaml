@@ -16,7 +16,11 @@ name: screen_dun2022
 description: Morris + fractional-factorial screen of the paper's unstated choices on the cheap rung
 grains:
   count: 1000                  # a fifth of the paper's bed: 40 <d> long, about 25 <d> deep
+numerics:
+  timestep_fraction: 0.1       # dun2022's 0.2 makes beds at e < 0.75 jitter (campaign/physics.py DAMPED_TIMESTEP_LIMIT):
+                               # every set at 0.1, so the sets stay paired on one step rule
 bed:
+  relax_timestep_fraction: 0.1 # the same, for the beds relaxed to the impact's stiffness
   length_diameters: 40
   count: 1                     # one packing per parameter set: every set drops the same seeded grains
   settle_velocity_m_s: 1.0e-4  # looser than the paper's 1e-5 m/s, as sweeps/demo.yaml: a screen is coarse
@@ -67,3 +71,10 @@ screen:
     - {name: dry_n_ej_slope, observable: n_ej, statistic: slope, moisture: 0, low: 0, precision: 1.0}
     - {name: wet_n_ej_change, observable: n_ej, statistic: wet_change, moisture: 0.03, high: 0, precision: 0.1}
     # Its e_r change is "a slight decrease ... under the low moisture condition" (w = 0.01, not run here).
+  # `campaign calibrate sweeps/screen_dun2022.yaml -j 2`: the two ranges expected to move the dry targets
+  # (e sets the incident grain's rebound, <d> the Bond number and V_ej's scale (g<d>)^0.5), conditioned on
+  # the targets above; every other setting at the base above (easo, the moisture mapping, hooke's own).
+  calibrate:
+    parameters: [grains.diameter_mean_m, material.restitution_coefficient]
+    rounds: 2
+    sets_per_round: 5

@@ -110,6 +110,31 @@ def test_timestep_limit():
     assert problem.startswith("numerics.timestep_fraction: 0.26")
 
 
+def test_a_low_restitution_needs_the_shorter_step_its_tangential_dashpot_allows():
+    from campaign.derive import bed_step_problems
+
+    plan = make_plan(load_sweep(SWEEPS / "smoke.yaml"))
+    point = {s: dict(b) for s, b in plan.impacts[0].point.items()}
+    point["numerics"]["timestep_fraction"] = 0.2
+    point["material"]["restitution_coefficient"] = 0.9
+    assert numerics_problems(point) == []
+    point["material"]["restitution_coefficient"] = 0.6
+    (problem,) = numerics_problems(point)
+    assert problem.startswith("numerics.timestep_fraction: 0.2 of t_c is too long at material.restitution_coefficient 0.6")
+    assert "<= 0.1" in problem
+    point["numerics"]["timestep_fraction"] = 0.1
+    assert numerics_problems(point) == []
+    point["numerics"]["timestep_fraction"] = 0.2
+    point["material"]["tangential_damping"] = "off"  # no tangential dashpot, nothing to narrow the step
+    assert numerics_problems(point) == []
+    bed = {s: dict(b) if isinstance(b, dict) else b for s, b in plan.beds[-1].point.items()}
+    bed["material"]["restitution_coefficient"] = 0.6
+    bed["bed"]["relax_timestep_fraction"] = 0.2
+    assert any(p.startswith("bed.relax_timestep_fraction: 0.2") for p in bed_step_problems(bed, relaxed=True))
+    bed["bed"]["relax_timestep_fraction"] = 0.1
+    assert not any("too long at" in p for p in bed_step_problems(bed, relaxed=True))
+
+
 def test_negative_smallest_grain_is_refused():
     plan = make_plan(load_sweep(SWEEPS / "smoke.yaml"))
     point = {s: dict(b) for s, b in plan.impacts[0].point.items()}
