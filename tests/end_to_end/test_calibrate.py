@@ -6,23 +6,20 @@ import pandas as pd
 import pytest
 import yaml
 
-from campaign.spec import load_sweep, read_yaml
+from campaign.spec import load_sweep
 
-from ..conftest import SWEEPS
 from .test_e2e import campaign
+from .test_screen import dry_smoke
 
 
 @pytest.mark.liggghts
 def test_a_tiny_calibration_runs_its_rounds_and_writes_a_posterior_and_a_map_sweep(tmp_path):
-    data = read_yaml((SWEEPS / "smoke.yaml").read_text())
-    data["liquid"]["moisture"] = 0
-    data["impact"]["repeats"] = 2
-    data["screen"] = {
+    data = dry_smoke({
         "bootstrap": 20,
         "parameters": {"material.restitution_coefficient": {"range": [0.5, 0.9], "source": "test"}},
         "targets": [{"name": "dry_e_r", "observable": "e_r", "low": 0.5, "high": 0.6, "precision": 0.05}],
         "calibrate": {"parameters": ["material.restitution_coefficient"], "rounds": 2, "sets_per_round": 2,
-                      "candidates": 256}}
+                      "candidates": 256}})
     sweep, ws = tmp_path / "cal.yaml", tmp_path / "ws"
     sweep.write_text(yaml.safe_dump(data))
     done = campaign("calibrate", str(sweep), "--workspace", str(ws), "-j", "2")

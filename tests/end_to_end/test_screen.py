@@ -12,16 +12,21 @@ from ..conftest import SWEEPS
 from .test_e2e import campaign
 
 
-@pytest.mark.liggghts
-def test_a_tiny_screen_writes_its_tables_figure_and_a_best_sweep_plan_accepts(tmp_path):
+def dry_smoke(screen: dict) -> dict:
+    """sweeps/smoke.yaml dry, on 2 impact points, with this screen block."""
     data = read_yaml((SWEEPS / "smoke.yaml").read_text())
     data["liquid"]["moisture"] = 0
     data["impact"]["repeats"] = 2
-    data["screen"] = {
+    return {**data, "screen": screen}
+
+
+@pytest.mark.liggghts
+def test_a_tiny_screen_writes_its_tables_figure_and_a_best_sweep_plan_accepts(tmp_path):
+    data = dry_smoke({
         "trajectories": 2, "levels": 4, "bootstrap": 20, "observables": ["e_r", "n_ej"],
         "parameters": {"material.restitution_coefficient": {"range": [0.5, 0.9], "source": "test"},
-                       "numerics.timestep_fraction": {"range": [0.05, 0.15], "source": "test"}},
-        "targets": [{"name": "dry_e_r", "observable": "e_r", "low": 0.5, "high": 0.6, "precision": 0.05}]}
+                       "numerics.timestep_fraction": {"range": [0.04, 0.1], "source": "test"}},
+        "targets": [{"name": "dry_e_r", "observable": "e_r", "low": 0.5, "high": 0.6, "precision": 0.05}]})
     sweep, ws = tmp_path / "screen.yaml", tmp_path / "ws"
     sweep.write_text(yaml.safe_dump(data))
     done = campaign("screen", str(sweep), "--workspace", str(ws), "-j", "2")
