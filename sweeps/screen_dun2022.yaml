@@ -21,6 +21,8 @@ numerics:
                                # every set at 0.1, so the sets stay paired on one step rule
 bed:
   relax_timestep_fraction: 0.1 # the same, for the beds relaxed to the impact's stiffness
+  wet_rest_measure: mean_speed # washino's force jump traps contacts that never rest by speed (docs/guide/wet_rest.md):
+  wet_relax_velocity_m_s: 5.0e-3   # every wet bed by mean speed at washino_paper's 5e-3 m/s, so the sets stay paired
   length_diameters: 40
   count: 1                     # one packing per parameter set: every set drops the same seeded grains
   settle_velocity_m_s: 1.0e-4  # looser than the paper's 1e-5 m/s, as sweeps/demo.yaml: a screen is coarse
