@@ -21,7 +21,7 @@ def calibration_figure(candidates: np.ndarray, weights: np.ndarray, sets: pd.Dat
     """figures/calibration.png; `candidates` in the settings' units (one column per key), `sets` is
     tables/calibration.csv. Returns the path."""
     pairs = list(combinations(range(len(keys)), 2)) or [(0, None)]
-    fig = Figure(figsize=(4.2 * len(pairs), 3.6), layout="constrained")
+    fig = Figure(figsize=(max(4.6 * len(pairs), 6.4), 4.0), layout="constrained")
     FigureCanvasAgg(fig)
     order = np.argsort(weights)
     best = candidates[int(np.argmax(weights))]
@@ -42,8 +42,8 @@ def calibration_figure(candidates: np.ndarray, weights: np.ndarray, sets: pd.Dat
         ax.set_xlabel(keys[i], fontsize=8)
         ax.tick_params(labelsize=7)
         ax.legend(fontsize=6, loc="best")
-    fig.suptitle("Calibration: posterior over the calibrated settings (uniform prior on the screened ranges)",
-                 fontsize=9)
+    fig.suptitle("Calibration: the posterior over the calibrated settings\n(uniform prior on the screened ranges; "
+                 "darker = more weight)", fontsize=9)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=130)

@@ -204,7 +204,8 @@ def write_calibration(sweep: Sweep, cp: CalibrationPlan, evaluated: Evaluated, w
              f"{len(cp.rows)} sets in {max(cp.rounds) + 1} rounds (tables/calibration_posterior.csv);",
              f"# posterior effective size {post.effective_size:.0f} of {len(post.weights)} candidates; emulated "
              "targets at the MAP:"]
-    lines += [f"#   {r.target}: {r.at_map:.4g} +- {r.emulator_sd:.2g} (paper: {r.low} to {r.high}, precision "
-              f"{r.precision})" for r in predicted.itertuples()]
+    bound = lambda v: "none" if v is None or pd.isna(v) else f"{v:g}"  # noqa: E731
+    lines += [f"#   {r.target}: {r.at_map:.4g} +- {r.emulator_sd:.2g} (paper: {bound(r.low)} to {bound(r.high)}, "
+              f"precision {r.precision:g})" for r in predicted.itertuples()]
     atomic_write_text(ws.root / BEST, "\n".join(lines) + "\n" + yaml.safe_dump(data, sort_keys=False))
     return {"sets": sets, "posterior": table, "predicted": predicted, "figure": figure, "best": ws.root / BEST}
