@@ -50,14 +50,13 @@ def unit_to_settings(sweep: Sweep, unit: np.ndarray) -> tuple[dict[str, float], 
     return settings, np.array(back)
 
 
-def settings_to_unit(sweep: Sweep, values: np.ndarray) -> np.ndarray:
-    """Unit coordinates of rows of setting values (the inverse of unit_to_settings, before rounding)."""
-    ranges = np.array([sweep.screen.parameters[k].range for k in sweep.screen.calibrate.parameters], float)
-    return (np.asarray(values, float) - ranges[:, 0]) / (ranges[:, 1] - ranges[:, 0])
+def _ranges(sweep: Sweep) -> np.ndarray:
+    """(low, high) of each calibrated setting, one row each, in calibrate.parameters' order."""
+    return np.array([sweep.screen.parameters[k].range for k in sweep.screen.calibrate.parameters], float)
 
 
 def unit_to_values(sweep: Sweep, unit: np.ndarray) -> np.ndarray:
-    ranges = np.array([sweep.screen.parameters[k].range for k in sweep.screen.calibrate.parameters], float)
+    ranges = _ranges(sweep)
     return ranges[:, 0] + np.asarray(unit, float) * (ranges[:, 1] - ranges[:, 0])
 
 
@@ -153,7 +152,7 @@ def posterior_table(sweep: Sweep, post: Posterior, n_sets: int, rounds: int) -> 
     keys = sweep.screen.calibrate.parameters
     to_values = lambda u: unit_to_values(sweep, u)  # noqa: E731
     low, mid, high = (to_values(post.quantile(q)) for q in (0.025, 0.5, 0.975))
-    ranges = np.array([sweep.screen.parameters[k].range for k in keys], float)
+    ranges = _ranges(sweep)
     return pd.DataFrame({
         "parameter": keys, "mean": to_values(post.mean()), "sd": post.sd() * (ranges[:, 1] - ranges[:, 0]),
         "q2.5": low, "median": mid, "q97.5": high, "map": to_values(post.map_point()),
