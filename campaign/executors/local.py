@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, ClassVar, TextIO
 
 from ..bedstore import FROM_STORE
-from ..errors import WorkspaceUnusable
+from ..errors import Interrupted, WorkspaceUnusable
 from ..execution import execute, fail_preparation, fail_unrun
 from ..process import kill_running, reset_stop
 from ..runs import Run
@@ -33,6 +33,12 @@ if TYPE_CHECKING:
 
 WORKSPACE_ERRNOS = {errno.ENOSPC, errno.EDQUOT, errno.EROFS}
 """Errors of the workspace itself, not of one run: the campaign stops instead of failing every run."""
+
+WAKE_S = 0.2
+"""How often the main thread wakes while it waits for the runs in flight. A Ctrl-C (or SIGTERM) sent to
+the process may be taken by a worker thread (one starting a process blocks and unblocks signals), and
+Python then runs the handler only when the main thread next runs: a wait without a timeout would leave
+the interrupt unanswered until some run ended, and the runs in flight would end as if none came."""
 
 
 @dataclass
@@ -94,27 +100,34 @@ class LocalExecutor:
             with display_for(progress, stream):
                 self._fill(pool, futures, schedule, ws, progress)
                 while futures:
-                    finished, _ = wait(list(futures), return_when=FIRST_COMPLETED)
+                    finished, _ = wait(list(futures), timeout=WAKE_S, return_when=FIRST_COMPLETED)
                     for fut in finished:
                         self._settle(fut, futures.pop(fut), ws, schedule, outcome, progress)
                     self._fill(pool, futures, schedule, ws, progress)
         except KeyboardInterrupt:
-            killed = self._stop(pool, schedule)
+            killed = self._stop(pool, schedule, futures, ws, "interrupted (Ctrl-C, SIGTERM or SIGHUP)")
             print(f"campaign: interrupted; stopped {killed} LIGGGHTS run(s), which the next `campaign run` "
                   "starts again", file=stream)
             raise
         except OSError as exc:  # the workspace itself failed (full disk, gone read-only): stop cleanly
-            killed = self._stop(pool, schedule)
+            killed = self._stop(pool, schedule, futures, ws, f"stopped, its workspace failing ({os_reason(exc)})")
             raise WorkspaceUnusable(f"{ws.root}: {os_reason(exc)}; stopped the campaign ({killed} run(s) in flight "
                                     "killed): every finished run is kept, the others run again next time") from None
         pool.shutdown(wait=True)
         return outcome
 
     @staticmethod
-    def _stop(pool: ThreadPoolExecutor, schedule: _Schedule) -> int:
+    def _stop(pool: ThreadPoolExecutor, schedule: _Schedule, futures: dict[Future, Run], ws: Workspace,
+              why: str) -> int:
+        """Kill the LIGGGHTS processes in flight, wait for their runs to record how they ended, and record
+        the runs stopped before their LIGGGHTS started, which raised instead (`why`: how the campaign
+        ended, for their status); how many were killed."""
         schedule.ready.clear()
         killed = kill_running()
         pool.shutdown(wait=True, cancel_futures=True)
+        for fut, run in futures.items():
+            if not fut.cancelled() and fut.exception() is not None:
+                _record_stopped(ws, fut, run, why)
         return killed
 
     def _fill(self, pool: ThreadPoolExecutor, futures: dict[Future, Run], schedule: _Schedule,
@@ -145,6 +158,24 @@ class LocalExecutor:
             schedule.ready.extend(dependants)
             return
         _fail_dependants(ws, dependants, schedule, f"bed {run.id} failed: {status.get('error')}", outcome, progress)
+
+
+def _record_stopped(ws: Workspace, fut: Future, run: Run, why: str) -> None:
+    """Record a run in flight that raised while the campaign stopped, which no _settle books: one stopped
+    before its LIGGGHTS started (its status says "running": campaign/execution.py's launch wrote it) as
+    terminated, any other failure as _settle would. A workspace that cannot be written is left as it is
+    (the next `campaign run` starts every unfinished run again)."""
+    try:
+        try:
+            fut.result()
+        except (Interrupted, InterruptedError) as exc:
+            fail_preparation(ws, run.folder(ws), exc, reason="terminated", error=(
+                f"stopped before its LIGGGHTS started: the campaign was {why}; the next `campaign run` runs "
+                "it again"))
+        except Exception as exc:
+            fail_preparation(ws, run.folder(ws), exc)
+    except OSError:
+        pass
 
 
 def _fail_dependants(ws: Workspace, dependants: list[Run], schedule: _Schedule, reason: str,
