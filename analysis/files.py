@@ -57,6 +57,9 @@ DUMP_SLEEPERS = "dump.sleepers"
 among sleepers leave dump.pairs from then on (analysis.contacts.read_contact_snapshots adds them back)."""
 DUMP_SLEEPER_IDS = "dump.sleeperids"
 """The ids of the grains frozen then (the frozen deep and far grains among them)."""
+DUMP_BURIED = "dump.buried"
+"""The sleepers taken out of the impact at each look (shortcuts.bury_sleepers_diameters), as they were
+then, in dump.full's columns (analysis.full_frames.read_full_frames adds them back)."""
 
 BEDS = "beds"
 IMPACTS = "impacts"

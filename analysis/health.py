@@ -21,7 +21,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .dumps import DumpFormatError, read_dump
+from .dumps import DumpFormatError
+from .full_frames import read_full_frames
 from .kinematics import kinetic_energy_j
 from .plane import to_plane
 
@@ -79,8 +80,8 @@ def read_full_dump(full_dump: Path) -> list | None:
     """Every frame of a run's full dump, NaNs kept for the checks to find; None where it cannot be read
     (impact_problem then says why). Read once, it serves the checks and then the analysis."""
     try:
-        return read_dump(full_dump, allow_nan=True)
-    except (OSError, DumpFormatError):
+        return read_full_frames(full_dump.parent, allow_nan=True)
+    except (OSError, DumpFormatError, ValueError):
         return None
 
 
@@ -92,8 +93,8 @@ def impact_problem(full_dump: Path, n_atoms: int, last_steps: dict[str, list[int
         return "incomplete_dump", problem
     if snaps is None:
         try:
-            snaps = read_dump(full_dump, allow_nan=True)
-        except (OSError, DumpFormatError) as exc:
+            snaps = read_full_frames(full_dump.parent, allow_nan=True)
+        except (OSError, DumpFormatError, ValueError) as exc:
             return "incomplete_dump", f"{full_dump.name} cannot be read: {exc}"
     for snap in snaps:
         if problem := _snapshot_problem(to_plane(snap.atoms, geometry), snap.timestep, n_atoms, energy_budget_j,

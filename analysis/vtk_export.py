@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .dumps import read_dump, write_vtk
+from .dumps import write_vtk
 from .files import read_statepoint
+from .full_frames import read_full_frames
 from .recorded import RecordedRun
 
 
@@ -17,7 +18,7 @@ def export_run_vtk(run_dir: Path, out_dir: Path) -> Path:
     out_dir.mkdir(parents=True, exist_ok=True)
     dt = RecordedRun.of(read_statepoint(run_dir)).timestep_s
     entries = []
-    for snap in read_dump(run_dir / "dump.full"):
+    for snap in read_full_frames(run_dir):
         name = f"full_{snap.timestep:09d}.vtu"
         write_vtk(out_dir / name, snap.atoms)
         entries.append(f'    <DataSet timestep="{snap.timestep * dt:.9g}" part="0" file="{name}"/>')

@@ -300,7 +300,8 @@ def _sleep_problems(point: Point) -> list[str]:
     """The sleep settings that only grains falling asleep at all (sleep_after_impact_s) use."""
     sc = point.shortcuts
     return [f"shortcuts.{field}: only grains that fall asleep at all use it; set shortcuts.sleep_after_impact_s "
-            "too, or null this" for field in ("sleep_again_every_s", "wet_sleep_after_impact_s", "wet_sleep_speed_m_s")
+            "too, or null this" for field in ("sleep_again_every_s", "wet_sleep_after_impact_s", "wet_sleep_speed_m_s",
+                                             "bury_sleepers_diameters")
             if getattr(sc, field) is not None and sc.sleep_after_impact_s is None]
 
 

@@ -209,6 +209,7 @@ def shortcuts_record(point: PointLike, num: Any) -> dict[str, Any]:
             "flight": sc.flight,
             **sleep_settings(point),
             "sleep_again_every_s": sc.sleep_again_every_s,
+            "bury_sleepers_diameters": sc.bury_sleepers_diameters,
             "settle_youngs_modulus_pa": point.bed.settle_youngs_modulus_pa,
             "settle_characteristic_velocity_m_s": point.bed.settle_characteristic_velocity_m_s,
             "cooling_drag": point.bed.cooling_drag,

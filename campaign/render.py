@@ -365,8 +365,9 @@ def sleep_context(point: PointLike, timestep_s: float, flight_time_s: float,
     if every is not None:
         gap = max(1, steps_for(every, timestep_s))
         looks += list(range(step + gap, end_step, gap))[:MAX_LOOKS - 1]
+    bury = point.shortcuts.bury_sleepers_diameters
     return {"speed_m_s": chosen["sleep_speed_m_s"], "after_impact_s": after, "step": step, "every_s": every,
-            "looks": looks}
+            "looks": looks, "bury_m": None if bury is None else bury * point.grains.diameter_mean_m}
 
 
 MAX_LOOKS = 8

@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING, Any, ClassVar
 from analysis.files import (
     BED_DATA,
     BED_RESTART,
+    DUMP_BURIED,
     DUMP_FULL,
     DUMP_INCIDENT,
     DUMP_MOTION,
@@ -102,7 +103,7 @@ class ImpactRun(_Settled):
     deck: ClassVar[str] = "in.impact"
     template: ClassVar[str] = "impact.in.j2"
     outputs: ClassVar[tuple[str, ...]] = (DUMP_FULL, DUMP_MOTION, DUMP_INCIDENT, DUMP_PAIRS, DUMP_SLEEPERS,
-                                          DUMP_SLEEPER_IDS)
+                                          DUMP_SLEEPER_IDS, DUMP_BURIED)
 
     @property
     def incident_velocity(self) -> float:

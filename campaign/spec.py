@@ -609,6 +609,17 @@ class Shortcuts(Section):
         "liquid bridge. For a dry bed, which still rings at the first look. null: one look",
         json_schema_extra=roles(NOT_BED),
     )
+    bury_sleepers_diameters: axis(Num, ge=2, le=100) | None = Field(
+        None,
+        description="at every look, the sleepers whose centre is deeper than this (in <d>) below both the "
+        "bed's surface at the impact point before the impact and the lowest grain still awake are taken out "
+        "of the impact: every grain that still moves is this far above them, behind the sleepers between, so "
+        "nothing can touch them again, and they only cost LIGGGHTS its per-grain work on every step. They "
+        "are written first (dump.buried, the columns of dump.full), and the analysis adds them to every "
+        "later full snapshot: sleepers do not move. At least 2 <d>: beyond a contact of the largest grains "
+        "and a liquid bridge's reach. null: every sleeper stays",
+        json_schema_extra=roles(NOT_BED),
+    )
     wet_sleep_after_impact_s: axis(Num, gt=0, le=1) | None = Field(
         None,
         description="on a wet bed (w > 0), the time of the first look instead of sleep_after_impact_s, s "

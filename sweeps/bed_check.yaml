@@ -21,3 +21,4 @@ liquid:
 # measured before grains slept (shortcuts.sleep_after_impact_s); kept off so its runs stay the ones measured
 shortcuts:
   sleep_after_impact_s: null
+  bury_sleepers_diameters: null   # it buries sleepers: none here

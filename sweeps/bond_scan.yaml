@@ -19,5 +19,6 @@ liquid:
 # sleeping grains were measured at the paper's surface tension only; off for the scaled cohesion
 shortcuts:
   sleep_after_impact_s: null
+  bury_sleepers_diameters: null   # it buries sleepers: none here
   wet_sleep_after_impact_s: null   # the wet beds' own look needs a look to refine
   wet_sleep_speed_m_s: null

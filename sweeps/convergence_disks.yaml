@@ -31,6 +31,7 @@ liquid:
 
 shortcuts:
   sleep_after_impact_s: null     # every grain integrated to t_end: the ladder reads no shortcut's error
+  bury_sleepers_diameters: null   # it buries sleepers: none here
 
 convergence:
   faithful: kn1e-3

@@ -33,5 +33,6 @@ convergence:
 # measured before grains slept (shortcuts.sleep_after_impact_s); kept off so its runs stay the ones measured
 shortcuts:
   sleep_after_impact_s: null
+  bury_sleepers_diameters: null   # it buries sleepers: none here
   wet_sleep_after_impact_s: null   # the wet beds' own look needs a look to refine
   wet_sleep_speed_m_s: null

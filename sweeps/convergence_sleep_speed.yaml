@@ -31,7 +31,7 @@ liquid:
 convergence:
   faithful: awake
   rungs:
-    - {name: awake, settings: {shortcuts.sleep_after_impact_s: null}}
+    - {name: awake, settings: {shortcuts.sleep_after_impact_s: null, shortcuts.bury_sleepers_diameters: null}}
     - {name: default}
     - {name: s10_v3, settings: {shortcuts.sleep_speed_m_s: 0.003}}
     - {name: s10_v10, settings: {shortcuts.sleep_speed_m_s: 0.01}}

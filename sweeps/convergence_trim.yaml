@@ -18,6 +18,7 @@ liquid:
 shortcuts:
   frozen_shell_diameters: null
   sleep_after_impact_s: null   # measured before grains slept: kept off so its runs stay the ones measured
+  bury_sleepers_diameters: null   # it buries sleepers: none here
   wet_sleep_after_impact_s: null   # the wet beds' own look needs a look to refine
   wet_sleep_speed_m_s: null
 

@@ -133,5 +133,14 @@ shortcuts:
   # Dry beds keep the 10 ms look: at 5 ms their N_ej is +4.3 +- 7.2% and their compression +791%.
   wet_sleep_after_impact_s: 0.005
   wet_sleep_speed_m_s: 3.0e-3
+  # The sleepers buried 3 <d> below both the surface the incident grain was aimed at and every grain still
+  # awake leave the impact at the look (written to dump.buried; the analysis puts them back in every later
+  # full snapshot): nothing can reach them, and on a wet bed, where a few grains stay awake, they were
+  # most of the sleeping phase's cost (LIGGGHTS' per-grain work on every step). Measured on 56 paired
+  # impacts on the same beds and points (V_in 1..7 m/s, w 0 and 0.03, 4 points; sweeps/convergence_bury.yaml,
+  # docs/notebook/speed_against_error.md "Buried sleepers"): wet 0.75x the CPU (2.51 against 3.34 s per
+  # impact), every reading identical; dry no cheaper (its ringing grains stay awake deep down: 221 of
+  # 1662 grains go), N_ej +0.0 +- 0.8%, excavated area -0.9 +- 2.5%, compression -0.7 +- 3.5%.
+  bury_sleepers_diameters: 3
   # Later looks (sleep_again_every_s: 0.01) put a dry bed's ringing grains to sleep too: dry impacts 0.81
   # +- 0.09 of the CPU, wet unchanged, V_ej at t_end +2.1 +- 1.7% (docs/notebook/speed_against_error.md "Later looks"); not taken.

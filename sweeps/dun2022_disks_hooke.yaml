@@ -20,5 +20,6 @@ numerics:
 shortcuts:
   geometry: disks
   sleep_after_impact_s: null   # sleeping grains were measured on the monolayer only
+  bury_sleepers_diameters: null   # it buries sleepers: none here
   wet_sleep_after_impact_s: null
   wet_sleep_speed_m_s: null

@@ -31,8 +31,9 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from ..contacts import PAIR_KEYWORDS, contact_frame, read_contact_snapshots
-from ..dumps import Snapshot, pair_gran_local_columns, read_dump
+from ..dumps import Snapshot, pair_gran_local_columns
 from ..files import DUMP_FULL, DUMP_PAIRS, read_statepoint
+from ..full_frames import read_full_frames
 from ..plane import box_to_plane, geometry_of, to_plane
 from .style import COMPRESSION_COLOUR, TENSION_COLOUR, fmt_ms, fmt_w, message_axes, new_figure, save, styled
 
@@ -149,7 +150,7 @@ def load_run(run_dir: Path | str, time_s: float | None = None) -> RunView:
     dt = _timestep_s(sp)
     geometry = geometry_of(sp)
     snaps = [Snapshot(timestep=s.timestep, box_m=box_to_plane(s.box_m, geometry), atoms=to_plane(s.atoms, geometry),
-                      boundary=s.boundary) for s in read_dump(run_dir / DUMP_FULL)]
+                      boundary=s.boundary) for s in read_full_frames(run_dir)]
     if not snaps:
         raise ValueError(f"{run_dir / DUMP_FULL}: no snapshot")
     k = _nearest([s.timestep * dt for s in snaps], time_s)

@@ -16,8 +16,9 @@ import numpy as np
 import pandas as pd
 
 from ..definitions import definitions
-from ..dumps import read_dump, read_dump_stacked
-from ..files import DUMP_FULL, DUMP_INCIDENT, DUMP_MOTION, read_statepoint
+from ..dumps import read_dump_stacked
+from ..files import DUMP_INCIDENT, DUMP_MOTION, read_statepoint
+from ..full_frames import read_full_frames
 from ..plane import to_plane
 from ..recorded import RecordedRun
 from ..surface import SurfaceProfile, surface_profile
@@ -71,7 +72,7 @@ class ImpactContext:
         self.length_m = sp["derived"]["bed_length_m"]
         self.target_x_m = sp["derived"]["target_x_m"]
         self.v_in_m_s = recorded.incident_velocity_m_s
-        self.full = read_dump(self.run_dir / DUMP_FULL) if full is None else full
+        self.full = read_full_frames(self.run_dir) if full is None else full
         self.first = to_plane(self.full[0].atoms, self.geometry)
         self.last = to_plane(self.full[-1].atoms, self.geometry)
         self._memo: dict[str, Any] = {}
