@@ -39,6 +39,7 @@ import numpy as np
 import pandas as pd
 
 from analysis.dumps import pair_gran_local_columns, read_dump, read_local_dump
+from analysis.full_frames import read_full_frames
 from analysis.washino_jump import ContactJump, contact_jump
 
 TRAPPED_GAP_M = 2e-9
@@ -310,7 +311,7 @@ def away_motion(impact_dir: Path, moved_diameters: float = 0.1) -> dict[str, flo
     d = sp["point"]["grains"]["diameter_mean_m"]
     length, target = sp["derived"]["bed_length_m"], sp["derived"]["target_x_m"]
     bed = read_data_file(impact_dir / "bed.data").atoms.set_index("id")
-    last = read_dump(impact_dir / "dump.full")[-1].atoms.set_index("id")
+    last = read_full_frames(impact_dir)[-1].atoms.set_index("id")
     both = last.index.intersection(bed.index)
     dx = last.x[both].to_numpy() - bed.x[both].to_numpy()
     dx -= length * np.round(dx / length)
