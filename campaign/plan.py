@@ -18,7 +18,7 @@ from analysis.sequential import SequentialRule
 
 from .derive import base_bed_characteristic_velocity_m_s, simulated_youngs_pa
 from .identity import derived_seed, point_id
-from .roles import NOT_BASE_BED, NOT_BED, NOT_RUN, WET_ONLY
+from .roles import NOT_BASE_BED, NOT_BED, NOT_RUN, SLEEP_ONLY, WET_ONLY
 from .runs import BedRun, ImpactRun
 from .settings import as_point
 from .spec import SECTIONS, Sweep, adaptive_rule, fields_with, sections_with
@@ -26,6 +26,10 @@ from .spec import SECTIONS, Sweep, adaptive_rule, fields_with, sections_with
 DRY_UNUSED_FIELDS = fields_with(WET_ONLY)
 """Settings only a wet bed uses: a dry point drops them, so setting them re-keys no dry bed or impact
 (a dry point's liquid block is w = 0 alone)."""
+
+SLEEPLESS_UNUSED_FIELDS = fields_with(SLEEP_ONLY)
+"""Settings only grains that fall asleep use: a point where none sleep drops them, so adding one re-keys no
+run without sleep."""
 
 DRY_UNUSED_BED_FIELDS = tuple(f for s, f in DRY_UNUSED_FIELDS if s == "bed")
 
@@ -103,9 +107,12 @@ def dry_point(point: dict[str, Any]) -> dict[str, Any]:
 
 def _resolve(point: dict[str, dict[str, Any]], largest_velocity: float) -> dict[str, dict[str, Any]]:
     """Fill the settings whose null means 'derived from the others', so the id sees real numbers; a dry
-    point in its dry form (dry_point)."""
+    point in its dry form (dry_point); a point where no grain sleeps without its sleep-only settings."""
     if point["liquid"]["moisture"] == 0:
         point = dry_point(point)
+    if point["shortcuts"]["sleep_after_impact_s"] is None:
+        point["shortcuts"] = {k: v for k, v in point["shortcuts"].items()
+                              if ("shortcuts", k) not in SLEEPLESS_UNUSED_FIELDS}
     numerics, impact = point["numerics"], point["impact"]
     if numerics["characteristic_velocity_m_s"] is None:
         numerics["characteristic_velocity_m_s"] = largest_velocity

@@ -367,7 +367,8 @@ def sleep_context(point: PointLike, timestep_s: float, flight_time_s: float,
         looks += list(range(step + gap, end_step, gap))[:MAX_LOOKS - 1]
     bury = point.shortcuts.bury_sleepers_diameters
     return {"speed_m_s": chosen["sleep_speed_m_s"], "after_impact_s": after, "step": step, "every_s": every,
-            "looks": looks, "bury_m": None if bury is None else bury * point.grains.diameter_mean_m}
+            "looks": looks, "bury_m": None if bury is None else bury * point.grains.diameter_mean_m,
+            "stop_spin": point.shortcuts.sleepers_spin == "stopped"}
 
 
 MAX_LOOKS = 8

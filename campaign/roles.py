@@ -13,6 +13,10 @@ from typing import Any
 WET_ONLY = "wet_only"
 """Read only on a wet bed (w > 0): a dry point drops it, so setting it re-keys no dry bed or impact."""
 
+SLEEP_ONLY = "sleep_only"
+"""Read only when grains fall asleep (shortcuts.sleep_after_impact_s): a point where none sleep drops it,
+so a new setting of the sleep re-keys no run that has no sleep."""
+
 NOT_BED = "not_bed"
 """Selects or uses a bed without changing it: impacts that differ only in it share their beds."""
 
@@ -28,7 +32,7 @@ RUNG = "rung"
 RUNG_RESTRICTABLE = "rung_restrictable"
 """A physical axis a rung may restrict, to run an expensive rung on fewer points that still pair."""
 
-ALL_ROLES = (WET_ONLY, NOT_BED, NOT_BASE_BED, NOT_RUN, RUNG, RUNG_RESTRICTABLE)
+ALL_ROLES = (WET_ONLY, SLEEP_ONLY, NOT_BED, NOT_BASE_BED, NOT_RUN, RUNG, RUNG_RESTRICTABLE)
 
 
 def roles(*names: str) -> dict[str, Any]:

@@ -21,7 +21,7 @@ from pydantic.fields import FieldInfo
 
 from analysis.datadict import unit_of_name
 
-from .roles import NOT_BASE_BED, NOT_BED, NOT_RUN, RUNG, RUNG_RESTRICTABLE, WET_ONLY
+from .roles import NOT_BASE_BED, NOT_BED, NOT_RUN, RUNG, RUNG_RESTRICTABLE, SLEEP_ONLY, WET_ONLY
 from .spec import (
     SECTION_MODELS,
     AdaptiveRule,
@@ -151,6 +151,7 @@ def _default(field: FieldInfo | None) -> str:
 
 
 ROLE_NOTES = {WET_ONLY: "read on wet beds only (dry runs' ids leave it out)",
+              SLEEP_ONLY: "read only when grains fall asleep (the ids of runs without sleep leave it out)",
               NOT_BED: "impacts that differ only in it share their beds",
               NOT_BASE_BED: "unused by a base bed", NOT_RUN: "changes no simulation",
               RUNG: "a convergence rung may set it", RUNG_RESTRICTABLE: "a convergence rung may restrict it"}

@@ -31,7 +31,7 @@ from analysis.definitions import DEFINITIONS, SPEED_DEFINITIONS
 from analysis.plane import DEFAULT_GEOMETRY, GEOMETRIES
 
 from .errors import SpecError
-from .roles import NOT_BASE_BED, NOT_BED, NOT_RUN, RUNG, RUNG_RESTRICTABLE, WET_ONLY, roles
+from .roles import NOT_BASE_BED, NOT_BED, NOT_RUN, RUNG, RUNG_RESTRICTABLE, SLEEP_ONLY, WET_ONLY, roles
 from .sweepfile import read_sweep_file, read_yaml  # noqa: F401  (read_yaml: the tests' loader)
 
 __all__ = ["SpecError", "Sweep", "load_sweep", "parse_sweep"]
@@ -145,7 +145,8 @@ REST_MEASURES = ("speed", "mean_speed")
 """What a wet bed's settling checks compare with the rest speed (bed.wet_rest_measure): each grain's speed
 at the check, or its mean speed over the check's interval (displacement / interval)."""
 
-ID_NEUTRAL_VALUES = {("bed", "loose_packing_version"): 1, ("bed", "preparation"): "drop"}
+ID_NEUTRAL_VALUES = {("bed", "loose_packing_version"): 1, ("bed", "preparation"): "drop",
+                     ("shortcuts", "sleepers_spin"): "kept"}
 """Settings whose run ids leave out this value rather than their default: the value every workspace's
 ids were made with before the setting existed, which a later default must not take over."""
 
@@ -609,6 +610,15 @@ class Shortcuts(Section):
         "liquid bridge. For a dry bed, which still rings at the first look. null: one look",
         json_schema_extra=roles(NOT_BED),
     )
+    sleepers_spin: Literal["stopped", "kept"] = Field(
+        "stopped",
+        description="stopped: a grain that falls asleep loses its spin with its velocity. kept: it keeps the "
+        "angular velocity it had, which LIGGGHTS no longer integrates, so its surface slides under every "
+        "awake grain it touches for the rest of the impact: each such contact's tangential spring grows "
+        "until it slips, a friction force that no grain at rest has. Every impact made before this setting "
+        "existed kept the spin (their ids read as kept); kept is there only to redo them",
+        json_schema_extra=roles(NOT_BED, SLEEP_ONLY),
+    )
     bury_sleepers_diameters: axis(Num, ge=2, le=100) | None = Field(
         None,
         description="at every look, the sleepers whose centre is deeper than this (in <d>) below both the "
@@ -634,6 +644,14 @@ class Shortcuts(Section):
         "sleep_speed_m_s, m/s. null: sleep_speed_m_s",
         json_schema_extra=roles(NOT_BED, WET_ONLY),
     )
+
+    @model_validator(mode="after")
+    def _spin_needs_sleep(self) -> Shortcuts:
+        after = self.sleep_after_impact_s
+        if self.sleepers_spin == "kept" and all(a is None for a in (after if isinstance(after, list) else [after])):
+            raise ValueError("shortcuts.sleepers_spin: kept is the spin of grains that fall asleep, and none do; set "
+                             "shortcuts.sleep_after_impact_s too, or leave sleepers_spin at stopped")
+        return self
 
 
 SECTION_MODELS: dict[str, type[Section]] = {

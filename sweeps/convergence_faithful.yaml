@@ -53,3 +53,6 @@ convergence:
         bed.relax_timestep_fraction: 0.2
         shortcuts.sleep_after_impact_s: 0.01
         shortcuts.sleep_speed_m_s: 1.0e-3
+        # the sleepers of these runs kept their spin (they ran before shortcuts.sleepers_spin existed); the
+        # archived runs (docs/results/convergence_faithful_runs.csv) are these
+        shortcuts.sleepers_spin: kept

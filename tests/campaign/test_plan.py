@@ -132,7 +132,9 @@ def test_roles_declared_on_the_fields_give_the_planners_lists():
         ("bed", "count"), ("numerics", "timestep_fraction"), ("numerics", "neighbor_skin_diameters"),
         *(("shortcuts", f) for f in ("frozen_depth_diameters", "frozen_distance_diameters", "frozen_shell_diameters",
                                      "flight", "sleep_after_impact_s", "sleep_speed_m_s", "sleep_again_every_s",
-                                     "wet_sleep_after_impact_s", "wet_sleep_speed_m_s", "bury_sleepers_diameters"))}
+                                     "wet_sleep_after_impact_s", "wet_sleep_speed_m_s", "bury_sleepers_diameters",
+                                     "sleepers_spin"))}
+    assert plan.SLEEPLESS_UNUSED_FIELDS == (("shortcuts", "sleepers_spin"),)
     assert plan.RUN_EXCLUDED_FIELDS == {("impact", "repeats")} and plan.RUN_EXCLUDED_SECTIONS == {"analysis"}
     assert set(plan.BASE_BED_UNUSED_FIELDS) == {"wet_preparation", "wet_relax_velocity_m_s", "wet_rest_measure",
                                                 "relax_cooling_time_s", "relax_velocity_m_s", "relax_timestep_fraction"}

@@ -18,9 +18,10 @@ from analysis.contacts import PAIR_KEYWORDS, read_contact_snapshots, with_sleepe
 from analysis.dumps import LocalSnapshot, pair_gran_local_columns, read_dump, read_local_dump
 from analysis.logfile import run_cost
 from campaign.derive import derive_numerics, numerics_problems
+from campaign.identity import identity
 from campaign.plan import make_plan
 from campaign.render import MAX_LOOKS, impact_context, render
-from campaign.spec import parse_sweep
+from campaign.spec import SpecError, parse_sweep
 
 from ..conftest import SWEEPS, run_single_impact
 
@@ -48,7 +49,8 @@ def test_deck_sleeps_on_its_step_after_writing_what_it_freezes(sweep_dict):
     order = ["group frozen subtract all all",  # nothing frozen before the sleepers
              "variable atrest atom v_speed<0.005", f"run {sleep['step']} upto", "group asleep variable asleep",
              "dump sleepers all local 1 dump.sleepers", "dump sleeperids asleep custom 1 dump.sleeperids id",
-             "run 0", "undump sleepers", "velocity asleep set 0.0 0.0 0.0", "neigh_modify exclude group asleep asleep",
+             "run 0", "undump sleepers", "velocity asleep set 0.0 0.0 0.0",
+             "set group asleep omegax 0.0 omegay 0.0 omegaz 0.0", "neigh_modify exclude group asleep asleep",
              "fix integr awake nve/sphere", "CAMPAIGN_FROZEN grains", f"run {ctx['impact']['steps']} upto"]
     positions = [deck.index(text, deck.index("shortcut: grains at rest") if i else 0) for i, text in enumerate(order)]
     assert positions == sorted(positions)
@@ -84,6 +86,24 @@ def test_later_looks_freeze_more_and_never_wake_a_sleeper(sweep_dict):
     # many looks are capped (two groups each, of LIGGGHTS' 32)
     often = impact_context(**_impact(sweep_dict, sleep_after_impact_s=0.002, sleep_again_every_s=1.0e-5).deck_inputs())
     assert len(often["impact"]["sleep"]["looks"]) == MAX_LOOKS
+
+
+def test_a_sleepers_spin_is_stopped_unless_kept_and_only_sleeping_runs_are_re_keyed(sweep_dict):
+    stopped = _impact(sweep_dict, sleep_after_impact_s=0.002)
+    kept = _impact(sweep_dict, sleep_after_impact_s=0.002, sleepers_spin="kept")
+    line = "set group asleep omegax 0.0 omegay 0.0 omegaz 0.0"
+    assert line in render("impact.in.j2", impact_context(**stopped.deck_inputs()))
+    assert line not in render("impact.in.j2", impact_context(**kept.deck_inputs()))
+    # kept is what every sleeping impact did before the setting: its id leaves the setting out
+    assert "sleepers_spin" not in identity(kept.point)["shortcuts"]
+    assert identity(stopped.point)["shortcuts"]["sleepers_spin"] == "stopped" and stopped.id != kept.id
+    assert stopped.bed.id == kept.bed.id
+    # without sleep the setting is dropped: no run without sleep changes its id
+    assert "sleepers_spin" not in _impact(sweep_dict).point["shortcuts"]
+    bad = copy.deepcopy(sweep_dict)
+    bad.setdefault("shortcuts", {})["sleepers_spin"] = "kept"
+    with pytest.raises(SpecError, match="shortcuts.sleepers_spin"):
+        parse_sweep(bad)
 
 
 def test_sleep_settings_are_checked(sweep_dict):
@@ -183,6 +203,7 @@ def test_the_binary_freezes_sleepers_and_the_analysis_keeps_their_contacts(tmp_p
         a, b = (f.atoms.set_index("id").loc[look.atoms.id.to_numpy()] for f in (after[0], after[-1]))
         np.testing.assert_array_equal(a[["x", "z"]].to_numpy(), b[["x", "z"]].to_numpy())
         assert (b[["vx", "vy", "vz"]].to_numpy() == 0).all()
+        assert (b["omegay"].to_numpy() == 0).all()  # nor spin (shortcuts.sleepers_spin: stopped)
     # the contact dump lacks the contacts among sleepers; the analysis adds them back, each once
     names = pair_gran_local_columns(PAIR_KEYWORDS)
     raw = read_local_dump(run_dir / "dump.pairs", names)[-1].entries
