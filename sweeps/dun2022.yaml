@@ -118,9 +118,11 @@ shortcuts:
   # campaign happen within 10 ms of the impact. Measured on 60 paired impacts against every grain
   # integrated to t_end (V_in 1, 5, 7 m/s; w 0 and 0.03; 10 points; sweeps/convergence_sleep.yaml;
   # docs/notebook/speed_against_error.md "Sleeping grains"): 2.9x cheaper per impact; e_r identical, N_ej +0.3 +- 0.9%, every V_ej
-  # reading and the excavated crater area within +-2.3%, the wet force network within +-3%. Not kept:
-  # the dry bed still rings at 10 ms, and freezing keeps its transient contact forces, so a dry bed's
-  # compression at t_end is +218 +- 122% (20 ms: +93 +- 83%); set null to read dry contact forces.
+  # reading and the excavated crater area within +-2.3%, the wet force network within +-3%. A sleeper's
+  # spin is stopped with its velocity (shortcuts.sleepers_spin: stopped, the default): left spinning, its
+  # surface slid under the awake grains it touched, and the dry compression under the crater at t_end came
+  # out +454 +- 253%; stopped, +5.1 +- 12.5% (28 dry pairs against every grain integrated;
+  # sweeps/convergence_spin.yaml, docs/notebook/speed_against_error.md "Sleepers' spin").
   sleep_after_impact_s: 0.01
   sleep_speed_m_s: 1.0e-3
   # A wet bed is quiet sooner: its liquid bridges' viscous force damps what a dry bed's contacts leave
