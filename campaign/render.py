@@ -178,6 +178,12 @@ def _cooling_loop(point: Point, dt: float, chunk_s: float) -> dict[str, Any]:
             "max_chunks": max(1, math.ceil(point.bed.settle_max_time_s / chunk_s))}
 
 
+WAKE_DRAG_FACTOR = 10.0
+"""The drag on a base bed woken from its sleepers (bed.cooling_sleep_speed_m_s), in units of the cooling's: the
+woken bed only has to shed what the tangential springs its sleepers lost give back, as a relaxation from a
+parent does under its own drag (dun2022: relax_cooling_time_s = cooling_time_s/10)."""
+
+
 def rest_measure(point: PointLike) -> str:
     """What a bed's settling checks compare with its rest speed (spec.REST_MEASURES): a wet bed's
     bed.wet_rest_measure; a dry bed's is always the speed at the check."""
@@ -224,6 +230,9 @@ def bed_context(point: PointLike, run_id: str, seed: int, parent_point: PointLik
             "relax_from_parent": relax,
             "rest_measure": rest_measure(point),
             "preparation": b.preparation,
+            "sleep": None if relax or b.cooling_sleep_speed_m_s is None else {
+                "speed_m_s": b.cooling_sleep_speed_m_s,
+                "wake_gamma_kg_s": WAKE_DRAG_FACTOR * mean_mass / cooling_time},
             "density_kg_m3": g.density_kg_m3,
             "stiffness_stages": stages,
         },

@@ -203,6 +203,19 @@ class Bed(Section):
         "this setting existed",
         json_schema_extra=roles(RUNG),
     )
+    cooling_sleep_speed_m_s: axis(Num, gt=0, le=1) | None = Field(
+        None,
+        description="shortcut: during the base bed's cooling (after the drop, or on the deposit), at every check "
+        "each grain slower than this (m/s) that touches another is held still: velocity and spin zeroed, not "
+        "integrated, no contacts with other sleepers, so the few grains still moving cost LIGGGHTS their own "
+        "work, not the bed's. Once every grain still awake is below settle_velocity_m_s, all are woken and "
+        "cooled again under a drag ten times the cooling's (relaxation time cooling_time_s/10) until every grain is below "
+        "settle_velocity_m_s with all of them integrated, then the quiet check: the bed is at rest by the same "
+        "test as without sleepers. Waking costs a few checks: LIGGGHTS drops the tangential springs of the "
+        "pairs it stopped computing, as a relaxation from a parent's data file does for all of them. "
+        "null: every grain is integrated throughout",
+        json_schema_extra=roles(RUNG),
+    )
     drop_height_diameters: axis(Num, ge=0) = Field(
         2.0, description="gap between the floor and the lowest grain at the start of the drop, in <d>",
         json_schema_extra=roles(RUNG),

@@ -142,7 +142,8 @@ def test_roles_declared_on_the_fields_give_the_planners_lists():
     assert set(spec.RUNG_BED_FIELDS) == {
         "settle_youngs_modulus_pa", "settle_characteristic_velocity_m_s", "settle_timestep_fraction",
         "relax_timestep_fraction", "relax_cooling_time_s", "relax_velocity_m_s", "wet_relax_velocity_m_s",
-        "cooling_time_s", "cooling_drag", "drop_height_diameters", "drop_time_factor", "settle_velocity_m_s"}
+        "cooling_time_s", "cooling_drag", "cooling_sleep_speed_m_s", "drop_height_diameters", "drop_time_factor",
+        "settle_velocity_m_s"}
     assert spec.is_rung_setting("output.full_dump_interval_s") and not spec.is_rung_setting("bed.length_diameters")
 
 
