@@ -44,6 +44,10 @@ bed:
   # settled bed in x10 stiffness stages to the impact's E (and wet it from there). The packing it gives
   # against one settled at the impact's E: tables/beds.csv (porosity, coordination, roughness, depth).
   settle_youngs_modulus_pa: 5.0e6
+  # Not taken: holding the grains at rest still during the base bed's cooling (bed.cooling_sleep_speed_m_s:
+  # 1e-4, then all woken and cooled again) kept the packings to 0.3% and every paired splash number within its
+  # interval (56 impacts, sweeps/convergence_bed_sleep.yaml), but saved only ~11 CPU s of a ~165 s bed chain
+  # (the drop, which it leaves alone, is most of it).
   # Not a cost cut: every preparation stage at dt = t_c/5 instead of t_c/10 halves a bed chain's CPU
   # and keeps porosity, coordination, roughness and depth (sweeps/convergence_beds.yaml), but on 35
   # impact points per preparation at 5 m/s, dry (sweeps/convergence_beds_points.yaml) it raises e_r
