@@ -149,4 +149,6 @@ shortcuts:
   # 1662 grains go), N_ej +0.0 +- 0.8%, excavated area -0.9 +- 2.5%, compression -0.7 +- 3.5%.
   bury_sleepers_diameters: 3
   # Later looks (sleep_again_every_s: 0.01) put a dry bed's ringing grains to sleep too: dry impacts 0.81
-  # +- 0.09 of the CPU, wet unchanged, V_ej at t_end +2.1 +- 1.7% (docs/notebook/speed_against_error.md "Later looks"); not taken.
+  # +- 0.09 of the CPU, wet unchanged, V_ej at t_end +2.1 +- 1.7% (docs/notebook/speed_against_error.md "Later looks");
+  # with the sleepers' spin stopped, V_ej at t_end +14.0 +- 6.5% against every grain integrated (26 dry pairs,
+  # sweeps/convergence_spin.yaml); not taken.
