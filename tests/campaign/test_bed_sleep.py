@@ -25,10 +25,14 @@ from campaign.sweepfile import read_sweep_file
 from ..conftest import ROOT, SWEEPS
 
 
-def _base(**bed):
+def _sweep_with(**bed):
     sweep = read_sweep_file(SWEEPS / "smoke.yaml")
     sweep["bed"].update(bed)
-    plan = make_plan(parse_sweep(sweep))
+    return sweep
+
+
+def _base(**bed):
+    plan = make_plan(parse_sweep(_sweep_with(**bed)))
     return next(b for b in plan.beds if b.parent is None), plan
 
 
@@ -60,12 +64,6 @@ def test_the_deck_sleeps_at_each_failed_check_then_wakes_all_before_the_quiet_ch
     # a relaxation from a parent has no sleepers: it starts from the parent's data file, all of it moving
     relaxed = [b for b in make_plan(parse_sweep(_sweep_with(cooling_sleep_speed_m_s=0.01))).beds if b.parent]
     assert relaxed and all("asleep" not in render("bed.in.j2", bed_context(**b.deck_inputs())) for b in relaxed)
-
-
-def _sweep_with(**bed):
-    sweep = read_sweep_file(SWEEPS / "smoke.yaml")
-    sweep["bed"].update(bed)
-    return sweep
 
 
 def test_the_speed_is_checked():
